@@ -1,0 +1,103 @@
+//! The interface shared by every coordinate construction of the crate.
+
+use crate::error::EvalError;
+use crate::{Point, Real};
+
+/// Reusable scratch memory for evaluations.
+///
+/// Create one per thread and pass it to every call: it grows on first use to what the
+/// construction needs and is reused afterwards, so evaluation allocates nothing in steady state.
+#[derive(Clone, Debug, Default)]
+pub struct Workspace<T: Real, const N: usize> {
+    points: Vec<Point<T, N>>,
+    scalars: Vec<T>,
+}
+
+impl<T: Real, const N: usize> Workspace<T, N> {
+    /// An empty workspace.
+    pub fn new() -> Self {
+        Self {
+            points: Vec::new(),
+            scalars: Vec::new(),
+        }
+    }
+
+    /// Buffers of at least the given lengths (growing them only if needed).
+    pub(crate) fn buffers(
+        &mut self,
+        points: usize,
+        scalars: usize,
+    ) -> (&mut [Point<T, N>], &mut [T]) {
+        if self.points.len() < points {
+            self.points.resize(points, Point::zeros());
+        }
+        if self.scalars.len() < scalars {
+            self.scalars.resize(scalars, T::zero());
+        }
+        (&mut self.points[..points], &mut self.scalars[..scalars])
+    }
+}
+
+/// Checks that `x` is finite and `out` has length `n`: the preconditions every construction
+/// shares.
+pub(crate) fn check_query<T: Real, const N: usize>(
+    x: &Point<T, N>,
+    out: &[T],
+    n: usize,
+) -> Result<(), EvalError> {
+    if let Some(axis) = x.iter().position(|c| !c.is_finite()) {
+        return Err(EvalError::NonFinitePoint { axis });
+    }
+    if out.len() != n {
+        return Err(EvalError::BufferLength {
+            expected: n,
+            found: out.len(),
+        });
+    }
+    Ok(())
+}
+
+/// Generalized barycentric coordinates over a control shape: one function `lambda_v(x)` per
+/// vertex `v`, with partition of unity (`sum lambda_v = 1`) and linear precision
+/// (`sum lambda_v P_v = x`).
+///
+/// Implemented by the Yan–Schaefer family ([`crate::YanSchaefer`]) and the classic
+/// constructions, so batch evaluation, deformation and plotting work with any of them.
+pub trait BarycentricCoordinates<T: Real, const N: usize> {
+    /// The number of vertices, which is the number of coordinates.
+    fn vertex_count(&self) -> usize;
+
+    /// The normalized coordinates at `x`, one per vertex in vertex order, written into `out`
+    /// (length [`vertex_count`](Self::vertex_count)). Allocates nothing once `workspace` has
+    /// grown.
+    ///
+    /// Fails for a non-finite `x` ([`EvalError::NonFinitePoint`]: the crate never returns NaN),
+    /// a buffer of the wrong length, or where the construction itself is undefined (documented
+    /// on each construction).
+    fn evaluate(
+        &self,
+        x: &Point<T, N>,
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+    ) -> Result<(), EvalError>;
+
+    /// The homogeneous weights `w_v(x)` (with `lambda_v = w_v / W`) written into `out`; returns
+    /// their sum `W`.
+    ///
+    /// These are the unscaled weights of the construction's formula, for checking identities:
+    /// they are infinite on the boundary (reported as [`EvalError::OnBoundary`]) and may
+    /// overflow very close to it. Use [`evaluate`](Self::evaluate) for coordinates.
+    fn weights(
+        &self,
+        x: &Point<T, N>,
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+    ) -> Result<T, EvalError>;
+
+    /// The normalized coordinates at `x` in a new vector (allocates; for one-off use).
+    fn coordinates(&self, x: &Point<T, N>) -> Result<Vec<T>, EvalError> {
+        let mut out = vec![T::zero(); self.vertex_count()];
+        self.evaluate(x, &mut Workspace::new(), &mut out)?;
+        Ok(out)
+    }
+}

@@ -1,0 +1,57 @@
+//! # gbc — generalized barycentric coordinates for simplicial control shapes
+//!
+//! `gbc` computes the family of barycentric coordinates of Yan & Schaefer,
+//! *A Family of Barycentric Coordinates for Co-Dimension 1 Manifolds with Simplicial Facets*
+//! (SGP 2019), for control shapes in `R^N` whose facets are `(N-1)`-simplices: polygons,
+//! polylines, skeletons and graphs in 2D; open, closed and non-manifold triangle meshes in 3D;
+//! simplicial complexes of co-dimension 1 in any dimension.
+//!
+//! ```
+//! use gbc::{BarycentricCoordinates, ControlShape, YanSchaefer};
+//!
+//! // The unit square as a closed polygon.
+//! let square = ControlShape::polygon([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]).unwrap();
+//! let coords = YanSchaefer::standard(square).unwrap(); // c = 1, beta = 1
+//! let lambda = coords.coordinates(&[0.25, 0.5].into()).unwrap();
+//! // Partition of unity and linear precision.
+//! assert!((lambda.iter().sum::<f64>() - 1.0).abs() < 1e-14);
+//! let x: f64 = lambda[1] + lambda[2];
+//! assert!((x - 0.25).abs() < 1e-14);
+//! ```
+//!
+//! The crate is organised one module per idea:
+//! - [`simplex`]: volumes and barycentric coordinates of simplices (the building block);
+//! - [`ControlShape`] and [`FacetPair`]: vertices, facets and the pairs of facets that share a
+//!   ridge (the pairing rule is documented on [`ControlShape::new`]);
+//! - [`YanSchaefer`]: the coordinate family, with its weight function `c` ([`Weighting`]) and
+//!   fall-off exponent `beta`;
+//! - [`BarycentricCoordinates`]: the interface that every construction implements, evaluated into
+//!   caller-owned buffers with a reusable [`Workspace`].
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+#![deny(rustdoc::broken_intra_doc_links)]
+
+mod coordinates;
+mod error;
+mod family;
+mod shape;
+pub mod simplex;
+
+pub use coordinates::{BarycentricCoordinates, Workspace};
+pub use error::{EvalError, ShapeError};
+pub use family::{Weighting, YanSchaefer};
+pub use shape::{ControlShape, FacetPair};
+
+/// The scalar types the crate computes with: any [`nalgebra::RealField`] that is `Copy`
+/// (`f32`, `f64`, and e.g. dual numbers from `num-dual`).
+pub trait Real: nalgebra::RealField + Copy {}
+impl<T: nalgebra::RealField + Copy> Real for T {}
+
+/// A point (or vertex position) of `R^N`.
+pub type Point<T, const N: usize> = nalgebra::SVector<T, N>;
+
+/// Converts an `f64` constant to the scalar type.
+#[inline]
+pub(crate) fn cast<T: Real>(x: f64) -> T {
+    nalgebra::convert(x)
+}
