@@ -55,3 +55,8 @@ pub type Point<T, const N: usize> = nalgebra::SVector<T, N>;
 pub(crate) fn cast<T: Real>(x: f64) -> T {
     nalgebra::convert(x)
 }
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
