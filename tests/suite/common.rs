@@ -1,7 +1,7 @@
 //! Shapes of every topology, and checks shared by the tests.
 #![allow(dead_code)]
 
-use gbc::{BarycentricCoordinates, ControlShape, Point, Real, Workspace};
+use gbc::{BarycentricCoordinates, Point, Real, Workspace};
 use std::f64::consts::PI;
 
 /// A small deterministic generator (SplitMix64) for shapes and points outside proptest.
