@@ -25,18 +25,22 @@
 //!   ridge (the pairing rule is documented on [`ControlShape::new`]);
 //! - [`YanSchaefer`]: the coordinate family, with its weight function `c` ([`Weighting`]) and
 //!   fall-off exponent `beta`;
+//! - [`classic`]: Wachspress, mean value and discrete harmonic coordinates
+//!   ([`FloaterHormannKos`], [`MeanValue2d`], [`MeanValue3d`]) behind the same interface;
 //! - [`BarycentricCoordinates`]: the interface that every construction implements, evaluated into
 //!   caller-owned buffers with a reusable [`Workspace`].
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 #![deny(rustdoc::broken_intra_doc_links)]
 
+pub mod classic;
 mod coordinates;
 mod error;
 mod family;
 mod shape;
 pub mod simplex;
 
+pub use classic::{FloaterHormannKos, MeanValue2d, MeanValue3d};
 pub use coordinates::{BarycentricCoordinates, Workspace};
 pub use error::{EvalError, ShapeError};
 pub use family::{Weighting, YanSchaefer};

@@ -219,7 +219,7 @@ pub fn open_cross_polytope<const N: usize>() -> (Vec<Point<f64, N>>, Vec<[usize;
 }
 
 /// Largest deviation from partition of unity and linear precision at `x`, scaled as in MATH.md.
-pub fn property_error<T: Real, const N: usize, C: BarycentricCoordinates<T, N>>(
+pub fn property_error<T: Real, const N: usize, C: BarycentricCoordinates<T, N> + ?Sized>(
     coords: &C,
     vertices: &[Point<T, N>],
     x: &Point<T, N>,
@@ -249,7 +249,7 @@ pub fn property_error<T: Real, const N: usize, C: BarycentricCoordinates<T, N>>(
     ((sum - 1.0).abs() / scale).max(lin)
 }
 
-pub fn eval<C: BarycentricCoordinates<f64, N>, const N: usize>(
+pub fn eval<C: BarycentricCoordinates<f64, N> + ?Sized, const N: usize>(
     c: &C,
     x: Point<f64, N>,
 ) -> Vec<f64> {

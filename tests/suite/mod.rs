@@ -3,6 +3,7 @@ pub mod dd;
 
 mod accuracy;
 mod boundary;
+mod classic;
 mod errors;
 mod identities;
 mod invariance;

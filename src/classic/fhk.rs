@@ -1,0 +1,214 @@
+//! The Floater–Hormann–Kós family (Section 3 of the paper).
+
+use super::{check_polygon, cross2, segment_coordinates};
+use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
+use crate::error::{EvalError, ShapeError};
+use crate::shape::power_of_two_scale;
+use crate::{cast, Point, Real};
+
+/// The Floater–Hormann–Kós family of coordinates for a **strictly convex** polygon, with
+/// `c_i = r_i^alpha` (`r_i = |P_i - X|`):
+///
+/// ```text
+/// w_i = (c_{i+1} A_{i-1} + c_i B_i + c_{i-1} A_i) / (A_{i-1} A_i)
+/// ```
+///
+/// with `A_i` the signed area of `(X, P_i, P_{i+1})` and `B_i` that of `(P_{i-1}, X, P_{i+1})`
+/// (Eq. 3). `alpha = 0` gives Wachspress, `alpha = 1` mean value, `alpha = 2` discrete harmonic
+/// coordinates.
+///
+/// **Inside** the polygon every `A_i > 0` and the coordinates are smooth. On an edge, the
+/// edge's barycentric coordinates are returned; at a vertex, the unit coordinate.
+/// **Outside**, the formula is a rational function with poles (where `W = 0`, and on the
+/// lines through the edges): partition of unity and linear precision still hold away from them,
+/// and at a pole [`EvalError::Undefined`] is returned, never NaN.
+#[derive(Clone, Debug)]
+pub struct FloaterHormannKos<T: Real> {
+    vertices: Vec<Point<T, 2>>,
+    alpha: T,
+    inv_scale: T,
+}
+
+impl<T: Real> FloaterHormannKos<T> {
+    /// The member with exponent `alpha` (finite). Fails unless the polygon is strictly convex
+    /// (either orientation), with at least 3 finite vertices.
+    pub fn new<P: Into<Point<T, 2>>>(
+        vertices: impl IntoIterator<Item = P>,
+        alpha: T,
+    ) -> Result<Self, ShapeError> {
+        let vertices: Vec<Point<T, 2>> = vertices.into_iter().map(Into::into).collect();
+        check_polygon(&vertices)?;
+        if !alpha.is_finite() {
+            return Err(ShapeError::InvalidParameter { name: "alpha" });
+        }
+        let scale = power_of_two_scale(&vertices);
+        let n = vertices.len();
+        // Strict convexity: every corner turns the same way, and the turns add up to one turn.
+        let mut sign = T::zero();
+        let mut turning = T::zero();
+        for i in 0..n {
+            let a = (vertices[(i + n - 1) % n] - vertices[i]) / scale;
+            let b = (vertices[(i + 1) % n] - vertices[i]) / scale;
+            let c = cross2(&b, &a);
+            let tol = T::default_epsilon() * cast::<T>(16.0) * a.norm() * b.norm();
+            if c.abs() <= tol || (sign != T::zero() && c.signum() != sign) {
+                return Err(ShapeError::UnsuitableShape {
+                    reason: format!("the polygon must be strictly convex; corner {i} is not"),
+                });
+            }
+            sign = c.signum();
+            turning += c.atan2(-a.dot(&b));
+        }
+        if (turning.abs() - T::two_pi()).abs() > cast::<T>(1e-6) {
+            return Err(ShapeError::UnsuitableShape {
+                reason: "the polygon must be strictly convex; it winds more than once".into(),
+            });
+        }
+        Ok(Self {
+            vertices,
+            alpha,
+            inv_scale: T::one() / scale,
+        })
+    }
+    /// Wachspress coordinates (`alpha = 0`).
+    pub fn wachspress<P: Into<Point<T, 2>>>(
+        vertices: impl IntoIterator<Item = P>,
+    ) -> Result<Self, ShapeError> {
+        Self::new(vertices, T::zero())
+    }
+    /// Mean value coordinates of a convex polygon (`alpha = 1`).
+    pub fn mean_value<P: Into<Point<T, 2>>>(
+        vertices: impl IntoIterator<Item = P>,
+    ) -> Result<Self, ShapeError> {
+        Self::new(vertices, T::one())
+    }
+    /// Discrete harmonic coordinates (`alpha = 2`).
+    pub fn discrete_harmonic<P: Into<Point<T, 2>>>(
+        vertices: impl IntoIterator<Item = P>,
+    ) -> Result<Self, ShapeError> {
+        Self::new(vertices, cast::<T>(2.0))
+    }
+    /// The polygon's vertices.
+    pub fn vertices(&self) -> &[Point<T, 2>] {
+        &self.vertices
+    }
+    /// The exponent `alpha`.
+    pub fn alpha(&self) -> T {
+        self.alpha
+    }
+
+    /// Fills the differences; returns the boundary answer if `x` is at a vertex or on an edge.
+    fn boundary(&self, diffs: &mut [Point<T, 2>], x: &Point<T, 2>, out: &mut [T]) -> Option<()> {
+        let n = self.vertices.len();
+        for (d, v) in diffs.iter_mut().zip(&self.vertices) {
+            *d = (x - v) * self.inv_scale;
+        }
+        if let Some(v) = diffs
+            .iter()
+            .position(|d| d[0] == T::zero() && d[1] == T::zero())
+        {
+            out.iter_mut().for_each(|o| *o = T::zero());
+            out[v] = T::one();
+            return Some(());
+        }
+        for i in 0..n {
+            let j = (i + 1) % n;
+            let (da, db) = (&diffs[i], &diffs[j]);
+            let a2 = cross2(da, db);
+            let tol = T::default_epsilon() * T::default_epsilon() * da.norm() * db.norm();
+            if a2.abs() <= tol && da.dot(db) < T::zero() {
+                let (li, lj) = segment_coordinates(da, db);
+                out.iter_mut().for_each(|o| *o = T::zero());
+                out[i] = li;
+                out[j] = lj;
+                return Some(());
+            }
+        }
+        None
+    }
+
+    /// The homogeneous weights (scaled geometry), into `out`; their sum.
+    fn raw(&self, diffs: &[Point<T, 2>], out: &mut [T]) -> Result<T, EvalError> {
+        let n = self.vertices.len();
+        let half = cast::<T>(0.5);
+        let c = |i: usize| -> T {
+            if self.alpha == T::zero() {
+                T::one()
+            } else {
+                diffs[i].norm().powf(self.alpha)
+            }
+        };
+        let mut total = T::zero();
+        for i in 0..n {
+            let (p, q) = ((i + n - 1) % n, (i + 1) % n);
+            let a_prev = half * cross2(&diffs[p], &diffs[i]);
+            let a_here = half * cross2(&diffs[i], &diffs[q]);
+            // B_i: area of (P_{i-1}, X, P_{i+1}) = cross(P_{i+1} - P_{i-1}, X - P_{i-1}) / 2.
+            let e = diffs[p] - diffs[q]; // P_{i+1} - P_{i-1}
+            let b = half * cross2(&diffs[p], &e);
+            let den = a_prev * a_here;
+            if den == T::zero() {
+                return Err(EvalError::Undefined);
+            }
+            out[i] = (c(q) * a_prev + c(i) * b + c(p) * a_here) / den;
+            total += out[i];
+        }
+        Ok(total)
+    }
+}
+
+impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
+    fn vertex_count(&self) -> usize {
+        self.vertices.len()
+    }
+
+    /// The coordinates at `x`; [`EvalError::Undefined`] at a pole outside the polygon.
+    fn evaluate(
+        &self,
+        x: &Point<T, 2>,
+        workspace: &mut Workspace<T, 2>,
+        out: &mut [T],
+    ) -> Result<(), EvalError> {
+        check_query(x, out, self.vertices.len())?;
+        let (diffs, _) = workspace.buffers(self.vertices.len(), 0);
+        if self.boundary(diffs, x, out).is_some() {
+            return Ok(());
+        }
+        let total = self.raw(diffs, out)?;
+        if total == T::zero() || !total.is_finite() {
+            return Err(EvalError::Undefined);
+        }
+        for o in out.iter_mut() {
+            *o /= total;
+            if !o.is_finite() {
+                return Err(EvalError::Undefined);
+            }
+        }
+        Ok(())
+    }
+
+    /// The weights `w_i` above, in the polygon's units. [`EvalError::OnBoundary`] on an edge or
+    /// at a vertex, [`EvalError::Undefined`] on the line through an edge outside the polygon.
+    fn weights(
+        &self,
+        x: &Point<T, 2>,
+        workspace: &mut Workspace<T, 2>,
+        out: &mut [T],
+    ) -> Result<T, EvalError> {
+        check_query(x, out, self.vertices.len())?;
+        let (diffs, _) = workspace.buffers(self.vertices.len(), 0);
+        if self.boundary(diffs, x, out).is_some() {
+            let facet = out.iter().position(|o| *o != T::zero()).unwrap_or(0);
+            return Err(EvalError::OnBoundary { facet });
+        }
+        self.raw(diffs, out)?;
+        // Undo the scaling: c ~ L^alpha, numerator ~ L^2, denominator ~ L^4.
+        let unit = (T::one() / self.inv_scale).powf(self.alpha - cast::<T>(2.0));
+        let mut total = T::zero();
+        for o in out.iter_mut() {
+            *o *= unit;
+            total += *o;
+        }
+        Ok(total)
+    }
+}
