@@ -27,12 +27,14 @@
 //!   fall-off exponent `beta`;
 //! - [`classic`]: Wachspress, mean value and discrete harmonic coordinates
 //!   ([`FloaterHormannKos`], [`MeanValue2d`], [`MeanValue3d`]) behind the same interface;
+//! - [`batch`]: many points at once, sequentially, streamed, or in parallel (feature `rayon`);
 //! - [`BarycentricCoordinates`]: the interface that every construction implements, evaluated into
 //!   caller-owned buffers with a reusable [`Workspace`].
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 #![deny(rustdoc::broken_intra_doc_links)]
 
+pub mod batch;
 pub mod classic;
 mod coordinates;
 mod error;

@@ -2,6 +2,7 @@ pub mod common;
 pub mod dd;
 
 mod accuracy;
+mod batch;
 mod boundary;
 mod classic;
 mod errors;

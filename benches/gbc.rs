@@ -1,0 +1,191 @@
+//! The fixed workloads of the speed issue, defined exactly so other libraries can run them:
+//! - 2D: the regular n-gon of radius 1 at the origin, and the star polygon with vertex k at angle
+//!   2 pi k / n and radius 1 (k even) or 0.5 (k odd), n = 8, 32, 128, 512; 100 000 query points
+//!   uniform in [-1.2, 1.2]^2 (SplitMix64, seed 2019);
+//! - 3D: icospheres with 42, 162, 642 vertices; 20 000 points in [-1.2, 1.2]^3;
+//! - 4D and 5D cross-polytope boundaries; 10 000 points in [-1.2, 1.2]^N.
+//!
+//! Throughput is reported per point; divide by the vertex (2D) or pair (N-D) count for the
+//! per-point-per-vertex figures of the README.
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use gbc::batch::{evaluate_batch, par_evaluate_batch};
+use gbc::{BarycentricCoordinates, ControlShape, MeanValue2d, Point, Weighting, YanSchaefer};
+use std::f64::consts::PI;
+use std::time::Duration;
+
+struct SplitMix(u64);
+impl SplitMix {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        lo + (hi - lo) * (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn points<const N: usize>(count: usize) -> Vec<Point<f64, N>> {
+    let mut rng = SplitMix(2019);
+    (0..count)
+        .map(|_| Point::from_fn(|_, _| rng.uniform(-1.2, 1.2)))
+        .collect()
+}
+
+fn polygon(n: usize, star: bool) -> Vec<Point<f64, 2>> {
+    (0..n)
+        .map(|k| {
+            let t = 2.0 * PI * k as f64 / n as f64;
+            let r = if star && k % 2 == 1 { 0.5 } else { 1.0 };
+            Point::from([r * t.cos(), r * t.sin()])
+        })
+        .collect()
+}
+
+/// The icosphere with `levels` subdivisions of the icosahedron (12, 42, 162, 642 vertices).
+fn icosphere(levels: usize) -> (Vec<Point<f64, 3>>, Vec<[usize; 3]>) {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut v: Vec<Point<f64, 3>> = [
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
+    ]
+    .iter()
+    .map(|p| Point::from(*p).normalize())
+    .collect();
+    let mut f: Vec<[usize; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..levels {
+        let mut mid = std::collections::HashMap::new();
+        let mut m = |a: usize, b: usize, v: &mut Vec<Point<f64, 3>>| -> usize {
+            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                v.push(((v[a] + v[b]) * 0.5).normalize());
+                v.len() - 1
+            })
+        };
+        let mut g = Vec::new();
+        for [a, b, c] in f {
+            let (ab, bc, ca) = (m(a, b, &mut v), m(b, c, &mut v), m(c, a, &mut v));
+            g.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        f = g;
+    }
+    (v, f)
+}
+
+fn cross_polytope<const N: usize>() -> (Vec<Point<f64, N>>, Vec<[usize; N]>) {
+    let mut v = Vec::new();
+    for i in 0..N {
+        for s in [1.0, -1.0] {
+            let mut p = Point::<f64, N>::zeros();
+            p[i] = s;
+            v.push(p);
+        }
+    }
+    let f = (0..(1usize << N))
+        .map(|mask| std::array::from_fn(|i| 2 * i + ((mask >> i) & 1)))
+        .collect();
+    (v, f)
+}
+
+fn run<const N: usize, C: BarycentricCoordinates<f64, N> + Sync>(
+    c: &mut Criterion,
+    group: &str,
+    id: String,
+    coords: &C,
+    pts: &[Point<f64, N>],
+) {
+    let mut g = c.benchmark_group(group);
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(2))
+        .throughput(Throughput::Elements(pts.len() as u64));
+    let mut out = vec![0.0; pts.len() * coords.vertex_count()];
+    g.bench_function(BenchmarkId::new("sequential", &id), |b| {
+        b.iter(|| evaluate_batch(coords, pts, &mut out).unwrap())
+    });
+    g.bench_function(BenchmarkId::new("parallel", &id), |b| {
+        b.iter(|| par_evaluate_batch(coords, pts, &mut out).unwrap())
+    });
+    g.finish();
+}
+
+fn bench_2d(c: &mut Criterion) {
+    let pts = points::<2>(100_000);
+    for n in [8usize, 32, 128, 512] {
+        for star in [false, true] {
+            let name = format!("{}{n}", if star { "star" } else { "regular" });
+            let v = polygon(n, star);
+            let shape = ControlShape::polygon(v.clone()).unwrap();
+            let ys = YanSchaefer::standard(shape.clone()).unwrap();
+            run(c, "2d/ys_c1_beta1", name.clone(), &ys, &pts);
+            let ys = YanSchaefer::new(shape, 2.0, Weighting::ridge_distance(1.0)).unwrap();
+            run(c, "2d/ys_cr_beta2", name.clone(), &ys, &pts);
+            let mv = MeanValue2d::new(v).unwrap();
+            run(c, "2d/mean_value", name, &mv, &pts);
+        }
+    }
+}
+
+fn bench_3d(c: &mut Criterion) {
+    let pts = points::<3>(20_000);
+    for levels in [1usize, 2, 3] {
+        let (v, f) = icosphere(levels);
+        let name = format!("icosphere{}", v.len());
+        let ys = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
+        run(c, "3d/ys_c1_beta1", name, &ys, &pts);
+    }
+}
+
+fn bench_nd(c: &mut Criterion) {
+    let (v, f) = cross_polytope::<4>();
+    let ys = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
+    run(
+        c,
+        "nd/ys_c1_beta1",
+        "cross4".into(),
+        &ys,
+        &points::<4>(10_000),
+    );
+    let (v, f) = cross_polytope::<5>();
+    let ys = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
+    run(
+        c,
+        "nd/ys_c1_beta1",
+        "cross5".into(),
+        &ys,
+        &points::<5>(10_000),
+    );
+}
+
+criterion_group!(benches, bench_2d, bench_3d, bench_nd);
+criterion_main!(benches);
