@@ -540,11 +540,16 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         match &self.weighting {
             Weighting::Unit => Ok(T::one()),
             Weighting::RidgeDistance { alpha } => {
-                if *alpha == T::zero() {
-                    Ok(T::one())
+                let ratio = centre[p.ridge] / c_ref;
+                Ok(if *alpha == T::zero() {
+                    T::one()
+                } else if *alpha == T::one() {
+                    ratio
+                } else if *alpha == cast::<T>(2.0) {
+                    ratio * ratio
                 } else {
-                    Ok((centre[p.ridge] / c_ref).powf(*alpha))
-                }
+                    ratio.powf(*alpha)
+                })
             }
             Weighting::Custom(f) => {
                 let c = f(p.source, x);

@@ -28,6 +28,7 @@
 //! - [`classic`]: Wachspress, mean value and discrete harmonic coordinates
 //!   ([`FloaterHormannKos`], [`MeanValue2d`], [`MeanValue3d`]) behind the same interface;
 //! - [`batch`]: many points at once, sequentially, streamed, or in parallel (feature `rayon`);
+//! - [`Binding`]: cage deformation (bind points once, move the cage repeatedly);
 //! - [`BarycentricCoordinates`]: the interface that every construction implements, evaluated into
 //!   caller-owned buffers with a reusable [`Workspace`].
 #![forbid(unsafe_code)]
@@ -37,6 +38,7 @@
 pub mod batch;
 pub mod classic;
 mod coordinates;
+mod deform;
 mod error;
 mod family;
 mod shape;
@@ -44,6 +46,7 @@ pub mod simplex;
 
 pub use classic::{FloaterHormannKos, MeanValue2d, MeanValue3d};
 pub use coordinates::{BarycentricCoordinates, Workspace};
+pub use deform::Binding;
 pub use error::{EvalError, ShapeError};
 pub use family::{Weighting, YanSchaefer};
 pub use shape::{ControlShape, FacetPair};

@@ -5,6 +5,7 @@ mod accuracy;
 mod batch;
 mod boundary;
 mod classic;
+mod deform;
 mod errors;
 mod identities;
 mod invariance;

@@ -1,0 +1,99 @@
+//! Cage deformation: bind points to a control shape once, then move the shape's vertices.
+
+use crate::batch::evaluate_batch;
+use crate::coordinates::BarycentricCoordinates;
+use crate::error::EvalError;
+use crate::{Point, Real};
+
+/// Points bound to a control shape by their barycentric coordinates (computed once, for any
+/// construction of the crate). Deforming is then a matrix product: the new position of point
+/// `i` is `sum_v lambda_v(x_i) P'_v` for new vertex positions `P'`, at cost O(points x
+/// vertices) with no geometry recomputed.
+///
+/// Linear precision makes the rest pose map every point to itself, and an affine motion of the
+/// cage move every point by that motion.
+#[derive(Clone, Debug)]
+pub struct Binding<T: Real> {
+    vertex_count: usize,
+    /// Row-major, one row of coordinates per bound point.
+    coordinates: Vec<T>,
+}
+
+impl<T: Real> Binding<T> {
+    /// Binds `points` to the shape of `coords`. Fails with the first point's evaluation error.
+    pub fn new<const N: usize, C>(coords: &C, points: &[Point<T, N>]) -> Result<Self, EvalError>
+    where
+        C: BarycentricCoordinates<T, N> + ?Sized,
+    {
+        let vertex_count = coords.vertex_count();
+        let mut coordinates = vec![T::zero(); points.len() * vertex_count];
+        evaluate_batch(coords, points, &mut coordinates)?;
+        Ok(Self {
+            vertex_count,
+            coordinates,
+        })
+    }
+
+    /// The number of bound points.
+    pub fn len(&self) -> usize {
+        self.coordinates
+            .len()
+            .checked_div(self.vertex_count)
+            .unwrap_or(0)
+    }
+    /// Whether no points are bound.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// The coordinates of bound point `i` (one per cage vertex), if it exists.
+    pub fn coordinates(&self, i: usize) -> Option<&[T]> {
+        let n = self.vertex_count;
+        self.coordinates.get(i * n..(i + 1) * n)
+    }
+
+    /// The bound points for the cage vertices at `cage` (one position per vertex, in vertex
+    /// order), written into `out` (one per bound point). Fails with
+    /// [`EvalError::BufferLength`] if either length is wrong.
+    pub fn deform_into<const N: usize>(
+        &self,
+        cage: &[Point<T, N>],
+        out: &mut [Point<T, N>],
+    ) -> Result<(), EvalError> {
+        if cage.len() != self.vertex_count {
+            return Err(EvalError::BufferLength {
+                expected: self.vertex_count,
+                found: cage.len(),
+            });
+        }
+        if out.len() != self.len() {
+            return Err(EvalError::BufferLength {
+                expected: self.len(),
+                found: out.len(),
+            });
+        }
+        if self.vertex_count == 0 {
+            return Ok(());
+        }
+        for (y, row) in out
+            .iter_mut()
+            .zip(self.coordinates.chunks_exact(self.vertex_count))
+        {
+            let mut p = Point::<T, N>::zeros();
+            for (l, v) in row.iter().zip(cage) {
+                p += v * *l;
+            }
+            *y = p;
+        }
+        Ok(())
+    }
+
+    /// The bound points for the cage vertices at `cage`, in a new vector.
+    pub fn deform<const N: usize>(
+        &self,
+        cage: &[Point<T, N>],
+    ) -> Result<Vec<Point<T, N>>, EvalError> {
+        let mut out = vec![Point::<T, N>::zeros(); self.len()];
+        self.deform_into(cage, &mut out)?;
+        Ok(out)
+    }
+}
