@@ -31,6 +31,7 @@
 
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
+use crate::planar::{CornerInput, Planar, PlanarResult, PlanarWeight, Ring};
 use crate::shape::{power_of_two_scale, ControlShape};
 use crate::simplex::{determinant, factorial, householder, signed_volume};
 use crate::{cast, Point, Real};
@@ -138,6 +139,8 @@ struct Pair<T: Real, const N: usize> {
     gradients: [Point<T, N>; N],
     /// `m sin(phi) Vol(S) >= 0`: the pair's share of `W` per unit of `omega`.
     volume_weight: T,
+    /// `m sin(phi)`.
+    m_sin: T,
 }
 
 /// The Yan–Schaefer family of barycentric coordinates over a [`ControlShape`], for a fall-off
@@ -166,6 +169,10 @@ pub struct YanSchaefer<T: Real, const N: usize> {
     pairs: Vec<Pair<T, N>>,
     /// Below this value of `d` (in units of the shape's size) a point is on the facet.
     on_facet: T,
+    /// The 2D fast path, when it applies (N = 2, beta in {1, 2}, c = 1 or r or r^2).
+    planar: Option<Planar<T>>,
+    /// Its closed-polygon variant (every corner of `0..n` active, in order).
+    ring: Option<Ring<T>>,
 }
 
 /// Construction-time state: facets and ridges are built on first use, once each.
@@ -398,6 +405,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
                 apex_coef,
                 gradients,
                 volume_weight: ms * vol_s,
+                m_sin: ms,
             });
         }
         if pairs.is_empty() {
@@ -410,7 +418,21 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             .collect();
         boundary_vertices.sort_unstable();
         boundary_vertices.dedup();
+        let planar = Self::planar(
+            &shape,
+            &weighting,
+            exponent,
+            inv_scale,
+            &facets,
+            &pairs,
+            eps * eps,
+        );
+        let ring = planar
+            .as_ref()
+            .and_then(|p| Self::ring(&shape, p, inv_scale, &pairs, eps * eps));
         Ok(Self {
+            planar,
+            ring,
             shape,
             weighting,
             beta,
@@ -423,6 +445,103 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             pairs,
             on_facet: eps * eps,
         })
+    }
+
+    fn planar(
+        shape: &ControlShape<T, N>,
+        weighting: &Weighting<T, N>,
+        exponent: Exponent,
+        inv_scale: T,
+        facets: &[Facet<T, N>],
+        pairs: &[Pair<T, N>],
+        on_facet: T,
+    ) -> Option<Planar<T>> {
+        if N != 2 {
+            return None;
+        }
+        let weight = match weighting {
+            Weighting::Unit => PlanarWeight::Unit,
+            Weighting::RidgeDistance { alpha } if *alpha == T::zero() => PlanarWeight::Unit,
+            Weighting::RidgeDistance { alpha } if *alpha == T::one() => PlanarWeight::Distance,
+            Weighting::RidgeDistance { alpha } if *alpha == cast::<T>(2.0) => {
+                PlanarWeight::DistanceSquared
+            }
+            _ => return None,
+        };
+        let squared = match exponent {
+            Exponent::One => false,
+            Exponent::Two => true,
+            _ => return None,
+        };
+        let segments: Vec<[usize; 2]> = facets
+            .iter()
+            .map(|f| [f.vertices[0], f.vertices[1]])
+            .collect();
+        let corners: Vec<CornerInput<T>> = pairs
+            .iter()
+            .map(|p| CornerInput {
+                a: p.apex[0],
+                r: p.ridge_vertices[0],
+                b: p.apex[1],
+                segments: p.facets,
+                m_sin: p.m_sin,
+            })
+            .collect();
+        Some(Planar::new(
+            shape.vertices(),
+            inv_scale,
+            &segments,
+            &corners,
+            weight,
+            squared,
+            on_facet,
+        ))
+    }
+
+    /// The ring variant of the fast path, if every vertex `k` is the corner `(k-1, k, k+1)` of
+    /// exactly one active pair (the `polygon` constructor, with no flat corner).
+    fn ring(
+        shape: &ControlShape<T, N>,
+        planar: &Planar<T>,
+        inv_scale: T,
+        pairs: &[Pair<T, N>],
+        on_facet: T,
+    ) -> Option<Ring<T>> {
+        let n = shape.vertices().len();
+        if n < 3 || pairs.len() != n {
+            return None;
+        }
+        let mut m_sin = vec![None; n];
+        for p in pairs {
+            let r = p.ridge_vertices[0];
+            if p.apex[0] != (r + n - 1) % n || p.apex[1] != (r + 1) % n || m_sin[r].is_some() {
+                return None;
+            }
+            m_sin[r] = Some(p.m_sin);
+        }
+        let m_sin: Option<Vec<T>> = m_sin.into_iter().collect();
+        let (weight, squared) = planar.kind();
+        Some(Ring::new(
+            shape.vertices(),
+            inv_scale,
+            &m_sin?,
+            weight,
+            squared,
+            on_facet,
+        ))
+    }
+
+    /// The coordinates at `x` by the generic N-dimensional evaluation, bypassing the 2D fast
+    /// path (for testing that both agree).
+    #[doc(hidden)]
+    pub fn evaluate_generic(
+        &self,
+        x: &Point<T, N>,
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+    ) -> Result<(), EvalError> {
+        check_query(x, out, self.vertex_count())?;
+        self.evaluate_rescaled(x, workspace, out)
     }
 
     /// The control shape.
@@ -633,6 +752,40 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
         out: &mut [T],
     ) -> Result<(), EvalError> {
         check_query(x, out, self.vertex_count())?;
+        if let Some(ring) = &self.ring {
+            let (_, scratch) = workspace.buffers(0, ring.scratch_len());
+            if let PlanarResult::Done = ring.evaluate(x[0], x[1], scratch, out) {
+                return Ok(());
+            }
+        } else if let Some(planar) = &self.planar {
+            let (_, scratch) = workspace.buffers(0, planar.scratch_len());
+            if let PlanarResult::Done = planar.evaluate(x[0], x[1], scratch, out) {
+                return Ok(());
+            }
+        }
+        self.evaluate_rescaled(x, workspace, out)
+    }
+
+    /// The homogeneous weights; see below.
+    fn weights(
+        &self,
+        x: &Point<T, N>,
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+    ) -> Result<T, EvalError> {
+        self.raw_weights(x, workspace, out)
+    }
+}
+
+impl<T: Real, const N: usize> YanSchaefer<T, N> {
+    /// The generic evaluation, with weights rescaled by the smallest `d1 d2` and a log-domain
+    /// fallback.
+    fn evaluate_rescaled(
+        &self,
+        x: &Point<T, N>,
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+    ) -> Result<(), EvalError> {
         let (diffs, scalars) = workspace.buffers(self.vertex_count(), self.scratch_len());
         let (facet, dmin) = match self.prepare(x, diffs, scalars) {
             Prepared::Vertex(v) => {
@@ -694,7 +847,7 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
     /// The paper's homogeneous weights `w_P` (Eq. 7, 11, 13; with the dimension constant kappa
     /// of the dihedral sine left out, and each pair counted with its multiplicity) and their sum
     /// `W`, unscaled. Fails with [`EvalError::OnBoundary`] on a facet or at a vertex.
-    fn weights(
+    fn raw_weights(
         &self,
         x: &Point<T, N>,
         workspace: &mut Workspace<T, N>,

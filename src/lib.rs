@@ -41,6 +41,7 @@ mod coordinates;
 mod deform;
 mod error;
 mod family;
+mod planar;
 mod shape;
 pub mod simplex;
 

@@ -203,3 +203,43 @@ fn f32_extremes_and_interpolation() {
         }
     }
 }
+
+/// The 2D fast path and the generic N-dimensional evaluation agree.
+#[test]
+fn planar_fast_path_matches_generic() {
+    let (v, e) = graph();
+    let (sv, _, walk) = skeleton();
+    let shapes = [
+        ControlShape::polygon(star_polygon(16)).unwrap(),
+        ControlShape::new(v, e).unwrap(),
+        ControlShape::closed_walk(sv, &walk).unwrap(),
+    ];
+    let mut rng = Rng(314);
+    for shape in shapes {
+        for (beta, w) in [
+            (1.0, Weighting::Unit),
+            (2.0, Weighting::Unit),
+            (1.0, Weighting::ridge_distance(1.0)),
+            (2.0, Weighting::ridge_distance(2.0)),
+        ] {
+            let c = YanSchaefer::new(shape.clone(), beta, w).unwrap();
+            let mut ws = Workspace::new();
+            let mut a = vec![0.0; c.vertex_count()];
+            let mut b = vec![0.0; c.vertex_count()];
+            for _ in 0..500 {
+                let x = rng.point::<2>(2.0);
+                c.evaluate(&x, &mut ws, &mut a).unwrap();
+                c.evaluate_generic(&x, &mut ws, &mut b).unwrap();
+                let s = a.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                assert!(max_diff(&a, &b) < 1e-14 * s, "{x:?}");
+            }
+            // On the shape and at its vertices as well.
+            for f in shape.facets() {
+                let x = shape.vertices()[f[0]] * 0.6 + shape.vertices()[f[1]] * 0.4;
+                c.evaluate(&x, &mut ws, &mut a).unwrap();
+                c.evaluate_generic(&x, &mut ws, &mut b).unwrap();
+                assert!(max_diff(&a, &b) < 1e-15);
+            }
+        }
+    }
+}
