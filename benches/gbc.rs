@@ -117,6 +117,67 @@ fn cross_polytope<const N: usize>() -> (Vec<Point<f64, N>>, Vec<[usize; N]>) {
     (v, f)
 }
 
+/// An open non-manifold sheet: three fins of k x k squares (two triangles each) sharing the
+/// spine along the x axis, at 120 degrees; k = 7 gives 176 vertices and 294 triangles.
+fn three_fins(k: usize) -> (Vec<Point<f64, 3>>, Vec<[usize; 3]>) {
+    let mut v: Vec<Point<f64, 3>> = (0..=k)
+        .map(|i| Point::from([2.0 * i as f64 / k as f64 - 1.0, 0.0, 0.0]))
+        .collect();
+    let mut f = Vec::new();
+    for fin in 0..3 {
+        let t = 2.0 * PI * fin as f64 / 3.0 + 0.3;
+        let (c, s) = (t.cos(), t.sin());
+        let base = v.len();
+        for j in 1..=k {
+            for i in 0..=k {
+                let h = j as f64 / k as f64;
+                let x = 2.0 * i as f64 / k as f64 - 1.0;
+                v.push(Point::from([x, h * c, h * s + 0.1 * x * h]));
+            }
+        }
+        let id = |i: usize, j: usize| {
+            if j == 0 {
+                i
+            } else {
+                base + (j - 1) * (k + 1) + i
+            }
+        };
+        for j in 0..k {
+            for i in 0..k {
+                f.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                f.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+    }
+    (v, f)
+}
+
+/// A random closed 4D complex: the cross-polytope boundary, stellar-subdivided twice (each
+/// tetrahedron split at its centroid, pushed to the unit sphere), vertices perturbed by up to
+/// 0.05 (SplitMix64, seed 4): 256 facets.
+fn random_closed_4d() -> (Vec<Point<f64, 4>>, Vec<[usize; 4]>) {
+    let (mut v, mut f) = cross_polytope::<4>();
+    for _ in 0..2 {
+        let mut g = Vec::new();
+        for t in f {
+            let m: Point<f64, 4> = t.iter().map(|&i| v[i]).sum::<Point<f64, 4>>().normalize();
+            v.push(m);
+            let mi = v.len() - 1;
+            for k in 0..4 {
+                let mut u = t;
+                u[k] = mi;
+                g.push(u);
+            }
+        }
+        f = g;
+    }
+    let mut rng = SplitMix(4);
+    for p in v.iter_mut() {
+        *p += Point::from_fn(|_, _| rng.uniform(-0.05, 0.05));
+    }
+    (v, f)
+}
+
 fn run<const N: usize, C: BarycentricCoordinates<f64, N> + Sync>(
     c: &mut Criterion,
     group: &str,
@@ -166,7 +227,36 @@ fn bench_3d(c: &mut Criterion) {
     }
 }
 
+fn bench_sheet(c: &mut Criterion) {
+    let pts = points::<3>(20_000);
+    let (v, f) = three_fins(7);
+    let ys = YanSchaefer::new(ControlShape::new(v, f).unwrap(), 2.0, Weighting::Unit).unwrap();
+    run(c, "3d/ys_c1_beta2", "three_fins176".into(), &ys, &pts);
+}
+
+/// Cost is linear in facets (n x2 at fixed points) and in points (x2 at fixed n).
+fn bench_scaling(c: &mut Criterion) {
+    let pts = points::<2>(100_000);
+    for n in [64usize, 128, 256, 512] {
+        let ys = YanSchaefer::standard(ControlShape::polygon(polygon(n, true)).unwrap()).unwrap();
+        run(c, "scaling/facets", format!("star{n}"), &ys, &pts[..25_000]);
+    }
+    let ys = YanSchaefer::standard(ControlShape::polygon(polygon(128, true)).unwrap()).unwrap();
+    for m in [12_500usize, 25_000, 50_000, 100_000] {
+        run(c, "scaling/points", format!("points{m}"), &ys, &pts[..m]);
+    }
+}
+
 fn bench_nd(c: &mut Criterion) {
+    let (v, f) = random_closed_4d();
+    let ys = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
+    run(
+        c,
+        "nd/ys_c1_beta1",
+        "random4d_256".into(),
+        &ys,
+        &points::<4>(10_000),
+    );
     let (v, f) = cross_polytope::<4>();
     let ys = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
     run(
@@ -187,5 +277,12 @@ fn bench_nd(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, bench_2d, bench_3d, bench_nd);
+criterion_group!(
+    benches,
+    bench_2d,
+    bench_3d,
+    bench_sheet,
+    bench_nd,
+    bench_scaling
+);
 criterion_main!(benches);

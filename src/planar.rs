@@ -483,7 +483,7 @@ impl<T: Real> Ring<T> {
         for v in 0..m {
             o[v] = (p[v] + q[v] + t[v]) * inv;
         }
-        let ok = out.iter().all(|o| o.is_finite());
+        let ok = out.iter().fold(true, |ok, o| ok & o.is_finite());
         if ok {
             PlanarResult::Done
         } else {
