@@ -186,6 +186,52 @@ pub fn kappa_free_sine<T: Real, const N: usize>(
     Some(vol_s * vr / (v1 * v2))
 }
 
+/// The function `d_f(x)` of the paper (Eq. 4 and 12) for the facet `f` with the given `N`
+/// vertices: the sum of the unsigned (N-1)-volumes of the N sub-simplices with one vertex of `f`
+/// replaced by `x`, minus the volume of `f`. Zero exactly on the facet, positive elsewhere.
+///
+/// Evaluated without cancellation: with `h` the height of `x` over the facet's hyperplane and
+/// `u_i` its signed in-plane distance to the face opposite vertex `i`, each sub-volume is
+/// `k_i sqrt(u_i^2 + h^2)` and `sum k_i u_i = Vol(f)`, so `d = sum k_i (sqrt(u_i^2 + h^2) - u_i)`,
+/// where `sqrt(u^2 + h^2) - u = h^2 / (sqrt(u^2 + h^2) + u)` for `u > 0`. (For a segment in 2D
+/// this is `|a| + |b| - |e|` without its cancellation.) The coordinates use the same formula
+/// with precomputed frames; this function recomputes them, for plotting and teaching.
+pub fn facet_d<T: Real, const N: usize>(vertices: &[Point<T, N>; N], x: &Point<T, N>) -> T {
+    let p0 = vertices[0];
+    let edges: Vec<Point<T, N>> = vertices[1..].iter().map(|v| v - p0).collect();
+    let normal = householder(&edges).q.column(N - 1).into_owned();
+    let h = normal.dot(&(x - p0));
+    let mut d = T::zero();
+    for i in 0..N {
+        let reference = vertices[(i + 1) % N];
+        let mut cols: Vec<Point<T, N>> = (0..N)
+            .filter(|&k| k != i && k != (i + 1) % N)
+            .map(|k| vertices[k] - reference)
+            .collect();
+        let to_apex = vertices[i] - reference;
+        cols.push(to_apex);
+        let qr = householder(&cols);
+        let mut inward = qr.q.column(N - 2).into_owned();
+        if inward.dot(&to_apex) < T::zero() {
+            inward = -inward;
+        }
+        let mut face = T::one();
+        for r in &qr.r_diag[..N - 2] {
+            face *= r.abs();
+        }
+        let k = face / factorial::<T>(N - 2) / cast::<T>((N - 1) as f64);
+        let u = inward.dot(&(x - reference));
+        let rho = robust_norm(&Point::<T, 2>::new(u, h));
+        let g = if u > T::zero() {
+            h * h / (rho + u)
+        } else {
+            rho - u
+        };
+        d += k * g;
+    }
+    d
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -208,6 +254,29 @@ mod tests {
         assert!((unsigned_volume(&[a, b]).unwrap() - 5.0).abs() < 1e-15);
         assert!(unsigned_volume::<f64, 2>(&[]).is_none());
         assert!(unsigned_volume(&[a, b, a, b]).is_none());
+    }
+
+    #[test]
+    fn facet_d_matches_the_literal_formula_and_vanishes_on_the_facet() {
+        let a = Point::<f64, 2>::new(0.0, 0.0);
+        let b = Point::<f64, 2>::new(2.0, 0.0);
+        let x = Point::<f64, 2>::new(0.5, 1.0);
+        let literal = (x - a).norm() + (x - b).norm() - 2.0;
+        assert!((facet_d(&[a, b], &x) - literal).abs() < 1e-15);
+        assert_eq!(facet_d(&[a, b], &Point::from([0.7, 0.0])), 0.0);
+        // Near the segment the literal formula cancels; the stable one keeps its digits.
+        let near = Point::<f64, 2>::new(1.0, 1e-9);
+        // Exactly 2 (sqrt(1 + 1e-18) - 1) = 1e-18 (1 - 2.5e-19): the literal formula gives 0.
+        assert!((facet_d(&[a, b], &near) - 1e-18).abs() < 1e-30);
+        // A triangle in 3D: positive off it, zero on it.
+        let t = [
+            Point::<f64, 3>::new(0.0, 0.0, 0.0),
+            Point::from([1.0, 0.0, 0.0]),
+            Point::from([0.0, 1.0, 0.0]),
+        ];
+        assert_eq!(facet_d(&t, &Point::from([0.2, 0.3, 0.0])), 0.0);
+        assert!(facet_d(&t, &Point::from([2.0, 0.3, 0.0])) > 0.0);
+        assert!(facet_d(&t, &Point::from([0.2, 0.3, 1e-12])) > 0.0);
     }
 
     #[test]
