@@ -766,7 +766,9 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
         self.evaluate_rescaled(x, workspace, out)
     }
 
-    /// The homogeneous weights; see below.
+    /// The paper's homogeneous weights `w_P` (Eq. 7, 11, 13; with the dimension constant kappa
+    /// of the dihedral sine left out, and each pair counted with its multiplicity) and their sum
+    /// `W`, unscaled. Fails with [`EvalError::OnBoundary`] on a facet or at a vertex.
     fn weights(
         &self,
         x: &Point<T, N>,
@@ -844,9 +846,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         }
     }
 
-    /// The paper's homogeneous weights `w_P` (Eq. 7, 11, 13; with the dimension constant kappa
-    /// of the dihedral sine left out, and each pair counted with its multiplicity) and their sum
-    /// `W`, unscaled. Fails with [`EvalError::OnBoundary`] on a facet or at a vertex.
+    /// The unscaled homogeneous weights, by the generic path (see the trait method).
     fn raw_weights(
         &self,
         x: &Point<T, N>,

@@ -70,3 +70,24 @@ pub(crate) fn cast<T: Real>(x: f64) -> T {
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 struct ReadmeDoctests;
+
+/// The book's chapters: every Rust block is compiled and run by `cargo test --doc`.
+#[cfg(doctest)]
+mod book {
+    macro_rules! chapter {
+        ($name:ident, $file:literal) => {
+            #[doc = include_str!(concat!("../book/src/", $file))]
+            struct $name;
+        };
+    }
+    chapter!(Introduction, "introduction.md");
+    chapter!(Barycentric, "01-barycentric.md");
+    chapter!(FloaterHormannKos, "02-fhk.md");
+    chapter!(Construction2d, "03-construction-2d.md");
+    chapter!(Blend, "04-blend.md");
+    chapter!(HigherDimensions, "05-higher-dimensions.md");
+    chapter!(Shapes, "06-shapes.md");
+    chapter!(Numerics, "07-numerics.md");
+    chapter!(Comparisons, "08-comparisons.md");
+    chapter!(Using, "09-using.md");
+}

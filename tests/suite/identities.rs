@@ -207,3 +207,54 @@ fn simplex_boundary_gives_ordinary_barycentric_coordinates() {
     simplex_gives_barycentric::<4>();
     simplex_gives_barycentric::<5>();
 }
+
+/// Not claimed by the paper, observed: inside a regular hexagon (convex) the coordinates with
+/// c = 1 stay (numerically) non-negative at beta = 1 but go clearly negative at beta = 3
+/// (minimum about -0.059 on a fine grid). An independent script of the paper's
+/// 2D formulas (Eq. 4-7) gives the same two minima.
+#[test]
+fn coordinates_can_be_negative_inside_convex_polygons() {
+    let hexagon = regular_polygon(6, 1.0);
+    let min_inside = |beta: f64| {
+        let c = YanSchaefer::new(
+            ControlShape::polygon(hexagon.clone()).unwrap(),
+            beta,
+            Weighting::Unit,
+        )
+        .unwrap();
+        let mut ws = Workspace::new();
+        let mut l = vec![0.0; 6];
+        let mut min = f64::INFINITY;
+        let mut probe = |x: Point<f64, 2>| {
+            c.evaluate(&x, &mut ws, &mut l).unwrap();
+            min = l.iter().fold(min, |m, v| m.min(*v));
+        };
+        // A grid over the inside, and points just inside each edge, where the minimum lies.
+        for j in 0..200 {
+            for i in 0..200 {
+                let x = Point::<f64, 2>::from([-1.0 + i as f64 / 100.0, -1.0 + j as f64 / 100.0]);
+                let inside = (0..6).all(|k| {
+                    let t = std::f64::consts::PI / 3.0 * (k as f64 + 0.5);
+                    x[0] * t.cos() + x[1] * t.sin() < 0.75f64.sqrt()
+                });
+                if inside {
+                    probe(x);
+                }
+            }
+        }
+        for k in 0..6 {
+            let (a, b) = (hexagon[k], hexagon[(k + 1) % 6]);
+            let inward = -(a + b).normalize();
+            for s in 0..=400 {
+                for h in [1e-4, 1e-3, 1e-2, 3e-2, 0.1] {
+                    probe(a + (b - a) * (s as f64 / 400.0) + inward * h);
+                }
+            }
+        }
+        min
+    };
+    let (m1, m3) = (min_inside(1.0), min_inside(3.0));
+    eprintln!("hexagon minimum: beta = 1: {m1:e}, beta = 3: {m3:e}");
+    assert!(m1 > -1e-9, "{m1}");
+    assert!(m3 < -0.05 && m3 > -0.07, "{m3}");
+}
