@@ -33,7 +33,7 @@ use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
 use crate::planar::{CornerInput, Planar, PlanarResult, PlanarWeight, Ring};
 use crate::shape::{power_of_two_scale, ControlShape};
-use crate::simplex::{determinant, factorial, householder, signed_volume};
+use crate::simplex::{determinant, facet_face, factorial, householder, signed_volume};
 use crate::{cast, Point, Real};
 use nalgebra::SMatrix;
 use std::collections::HashMap;
@@ -225,41 +225,17 @@ impl<T: Real, const N: usize> Builder<'_, T, N> {
         let edges: Vec<Point<T, N>> = fv[1..].iter().map(|&i| vertices[i] - p0).collect();
         let qr = householder(&edges);
         let normal = qr.q.column(N - 1).into_owned();
-        let mut volume = T::one();
-        for r in &qr.r_diag[..N - 1] {
-            volume *= r.abs();
-        }
-        volume /= factorial::<T>(N - 1);
-        let mut faces: Vec<Face<T, N>> = Vec::with_capacity(N);
-        for i in 0..N {
-            let reference = fv[(i + 1) % N];
-            let pr = vertices[reference];
-            let mut cols: Vec<Point<T, N>> = (0..N)
-                .filter(|&k| k != i && fv[k] != reference)
-                .map(|k| vertices[fv[k]] - pr)
-                .collect();
-            let to_apex = vertices[fv[i]] - pr;
-            cols.push(to_apex);
-            let qr = householder(&cols);
-            let mut inward = qr.q.column(N - 2).into_owned();
-            if inward.dot(&to_apex) < T::zero() {
-                inward = -inward;
-            }
-            let mut face_volume = T::one();
-            for r in &qr.r_diag[..N - 2] {
-                face_volume *= r.abs();
-            }
-            face_volume /= factorial::<T>(N - 2);
-            let ridge = self.ridge(sorted_key((0..N).filter(|&k| k != i).map(|k| fv[k])));
-            faces.push(Face {
-                ridge,
-                reference,
+        let volume = qr.volume(N - 1);
+        let points: [Point<T, N>; N] = std::array::from_fn(|k| vertices[fv[k]]);
+        let faces: [Face<T, N>; N] = std::array::from_fn(|i| {
+            let (reference, inward, k) = facet_face(&points, i);
+            Face {
+                ridge: self.ridge(sorted_key((0..N).filter(|&k| k != i).map(|k| fv[k]))),
+                reference: fv[reference],
                 inward,
-                k: face_volume / cast::<T>((N - 1) as f64),
-            });
-        }
-        let mut it = faces.into_iter();
-        let faces: [Face<T, N>; N] = std::array::from_fn(|_| it.next().expect("N faces"));
+                k,
+            }
+        });
         self.facets.push(Facet {
             source: fi,
             vertices: fv,
@@ -350,12 +326,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
                 .iter()
                 .map(|&i| vertices[i] - vertices[fp.ridge()[0]])
                 .collect();
-            let rqr = householder(&ridge_edges);
-            let mut ridge_volume = T::one();
-            for r in &rqr.r_diag[..N - 2] {
-                ridge_volume *= r.abs();
-            }
-            ridge_volume /= factorial::<T>(N - 2);
+            let ridge_volume = householder(&ridge_edges).volume(N - 2);
             let sine = vol_s * ridge_volume / (b.facet_volume[f1] * b.facet_volume[f2]);
             if sine.abs() <= flat || !sine.is_finite() {
                 continue;

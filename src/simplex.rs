@@ -39,6 +39,42 @@ pub(crate) struct Qr<T: Real, const N: usize> {
     pub r_diag: [T; N],
 }
 
+impl<T: Real, const N: usize> Qr<T, N> {
+    /// `|r_11 ... r_kk| / k!`: the k-volume of the simplex whose first `k` edges were factorized.
+    pub(crate) fn volume(&self, k: usize) -> T {
+        let mut v = T::one();
+        for r in &self.r_diag[..k] {
+            v *= r.abs();
+        }
+        v / factorial::<T>(k)
+    }
+}
+
+/// The face of a facet opposite its vertex `i`, seen from inside the facet: the position (in the
+/// facet) of the face's reference vertex, the face's unit normal within the facet's hyperplane
+/// pointing into the facet, and `k = |face| / (N - 1)`, so that the sub-simplex `(x, face)` has
+/// volume `k dist(x, face)`.
+pub(crate) fn facet_face<T: Real, const N: usize>(
+    facet: &[Point<T, N>; N],
+    i: usize,
+) -> (usize, Point<T, N>, T) {
+    let reference = (i + 1) % N;
+    let pr = facet[reference];
+    let mut cols: Vec<Point<T, N>> = (0..N)
+        .filter(|&k| k != i && k != reference)
+        .map(|k| facet[k] - pr)
+        .collect();
+    let to_apex = facet[i] - pr;
+    cols.push(to_apex);
+    let qr = householder(&cols);
+    let mut inward = qr.q.column(N - 2).into_owned();
+    if inward.dot(&to_apex) < T::zero() {
+        inward = -inward;
+    }
+    let k = qr.volume(N - 2) / cast::<T>((N - 1) as f64);
+    (reference, inward, k)
+}
+
 /// Euclidean norm that does not overflow or underflow for extreme entries.
 pub(crate) fn robust_norm<T: Real, const N: usize>(v: &Point<T, N>) -> T {
     let m = v.iter().fold(T::zero(), |m, x| m.max(x.abs()));
@@ -118,12 +154,7 @@ pub fn unsigned_volume<T: Real, const N: usize>(vertices: &[Point<T, N>]) -> Opt
         return None;
     }
     let edges: Vec<Point<T, N>> = rest.iter().map(|v| v - first).collect();
-    let qr = householder(&edges);
-    let mut vol = T::one();
-    for r in qr.r_diag.iter().take(edges.len()) {
-        vol *= r.abs();
-    }
-    Some(vol / factorial::<T>(edges.len()))
+    Some(householder(&edges).volume(edges.len()))
 }
 
 /// Barycentric coordinates of `x` in the N-simplex `(apex, others[0], ..., others[N-1])`,
@@ -203,23 +234,8 @@ pub fn facet_d<T: Real, const N: usize>(vertices: &[Point<T, N>; N], x: &Point<T
     let h = normal.dot(&(x - p0));
     let mut d = T::zero();
     for i in 0..N {
-        let reference = vertices[(i + 1) % N];
-        let mut cols: Vec<Point<T, N>> = (0..N)
-            .filter(|&k| k != i && k != (i + 1) % N)
-            .map(|k| vertices[k] - reference)
-            .collect();
-        let to_apex = vertices[i] - reference;
-        cols.push(to_apex);
-        let qr = householder(&cols);
-        let mut inward = qr.q.column(N - 2).into_owned();
-        if inward.dot(&to_apex) < T::zero() {
-            inward = -inward;
-        }
-        let mut face = T::one();
-        for r in &qr.r_diag[..N - 2] {
-            face *= r.abs();
-        }
-        let k = face / factorial::<T>(N - 2) / cast::<T>((N - 1) as f64);
+        let (reference, inward, k) = facet_face(vertices, i);
+        let reference = vertices[reference];
         let u = inward.dot(&(x - reference));
         let rho = robust_norm(&Point::<T, 2>::new(u, h));
         let g = if u > T::zero() {
