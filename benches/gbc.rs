@@ -9,7 +9,9 @@
 //! per-point-per-vertex figures of the README.
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use gbc::batch::{evaluate_batch, par_evaluate_batch};
-use gbc::{BarycentricCoordinates, ControlShape, MeanValue2d, Point, Weighting, YanSchaefer};
+use gbc::{
+    shapes, BarycentricCoordinates, ControlShape, MeanValue2d, Point, Weighting, YanSchaefer,
+};
 use std::f64::consts::PI;
 use std::time::Duration;
 
@@ -33,88 +35,11 @@ fn points<const N: usize>(count: usize) -> Vec<Point<f64, N>> {
 }
 
 fn polygon(n: usize, star: bool) -> Vec<Point<f64, 2>> {
-    (0..n)
-        .map(|k| {
-            let t = 2.0 * PI * k as f64 / n as f64;
-            let r = if star && k % 2 == 1 { 0.5 } else { 1.0 };
-            Point::from([r * t.cos(), r * t.sin()])
-        })
-        .collect()
-}
-
-/// The icosphere with `levels` subdivisions of the icosahedron (12, 42, 162, 642 vertices).
-fn icosphere(levels: usize) -> (Vec<Point<f64, 3>>, Vec<[usize; 3]>) {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let mut v: Vec<Point<f64, 3>> = [
-        [-1.0, t, 0.0],
-        [1.0, t, 0.0],
-        [-1.0, -t, 0.0],
-        [1.0, -t, 0.0],
-        [0.0, -1.0, t],
-        [0.0, 1.0, t],
-        [0.0, -1.0, -t],
-        [0.0, 1.0, -t],
-        [t, 0.0, -1.0],
-        [t, 0.0, 1.0],
-        [-t, 0.0, -1.0],
-        [-t, 0.0, 1.0],
-    ]
-    .iter()
-    .map(|p| Point::from(*p).normalize())
-    .collect();
-    let mut f: Vec<[usize; 3]> = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    for _ in 0..levels {
-        let mut mid = std::collections::HashMap::new();
-        let mut m = |a: usize, b: usize, v: &mut Vec<Point<f64, 3>>| -> usize {
-            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
-                v.push(((v[a] + v[b]) * 0.5).normalize());
-                v.len() - 1
-            })
-        };
-        let mut g = Vec::new();
-        for [a, b, c] in f {
-            let (ab, bc, ca) = (m(a, b, &mut v), m(b, c, &mut v), m(c, a, &mut v));
-            g.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-        }
-        f = g;
+    if star {
+        shapes::star_polygon(n, 1.0, 0.5)
+    } else {
+        shapes::regular_polygon(n, 1.0)
     }
-    (v, f)
-}
-
-fn cross_polytope<const N: usize>() -> (Vec<Point<f64, N>>, Vec<[usize; N]>) {
-    let mut v = Vec::new();
-    for i in 0..N {
-        for s in [1.0, -1.0] {
-            let mut p = Point::<f64, N>::zeros();
-            p[i] = s;
-            v.push(p);
-        }
-    }
-    let f = (0..(1usize << N))
-        .map(|mask| std::array::from_fn(|i| 2 * i + ((mask >> i) & 1)))
-        .collect();
-    (v, f)
 }
 
 /// An open non-manifold sheet: three fins of k x k squares (two triangles each) sharing the
@@ -156,7 +81,7 @@ fn three_fins(k: usize) -> (Vec<Point<f64, 3>>, Vec<[usize; 3]>) {
 /// tetrahedron split at its centroid, pushed to the unit sphere), vertices perturbed by up to
 /// 0.05 (SplitMix64, seed 4): 256 facets.
 fn random_closed_4d() -> (Vec<Point<f64, 4>>, Vec<[usize; 4]>) {
-    let (mut v, mut f) = cross_polytope::<4>();
+    let (mut v, mut f) = shapes::cross_polytope::<f64, 4>();
     for _ in 0..2 {
         let mut g = Vec::new();
         for t in f {
@@ -220,7 +145,7 @@ fn bench_2d(c: &mut Criterion) {
 fn bench_3d(c: &mut Criterion) {
     let pts = points::<3>(20_000);
     for levels in [1usize, 2, 3] {
-        let (v, f) = icosphere(levels);
+        let (v, f) = shapes::icosphere(levels);
         let name = format!("icosphere{}", v.len());
         let ys = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
         run(c, "3d/ys_c1_beta1", name, &ys, &pts);
@@ -257,7 +182,7 @@ fn bench_nd(c: &mut Criterion) {
         &ys,
         &points::<4>(10_000),
     );
-    let (v, f) = cross_polytope::<4>();
+    let (v, f) = shapes::cross_polytope::<f64, 4>();
     let ys = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
     run(
         c,
@@ -266,7 +191,7 @@ fn bench_nd(c: &mut Criterion) {
         &ys,
         &points::<4>(10_000),
     );
-    let (v, f) = cross_polytope::<5>();
+    let (v, f) = shapes::cross_polytope::<f64, 5>();
     let ys = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
     run(
         c,

@@ -5,6 +5,18 @@ use crate::coordinates::{BarycentricCoordinates, Workspace};
 use crate::error::EvalError;
 use crate::{Point, Real};
 
+/// Checks the output length of a points x vertices matrix; `Ok(false)` when there is nothing
+/// to compute (no vertices).
+fn matrix_fits(vertices: usize, points: usize, len: usize) -> Result<bool, EvalError> {
+    if len != points * vertices {
+        return Err(EvalError::BufferLength {
+            expected: points * vertices,
+            found: len,
+        });
+    }
+    Ok(vertices > 0)
+}
+
 /// Evaluates `coords` at every point into `out`, row by row: `out[i * n .. (i + 1) * n]` holds
 /// the coordinates of `points[i]`, with `n = coords.vertex_count()`.
 ///
@@ -20,13 +32,7 @@ where
     C: BarycentricCoordinates<T, N> + ?Sized,
 {
     let n = coords.vertex_count();
-    if out.len() != points.len() * n {
-        return Err(EvalError::BufferLength {
-            expected: points.len() * n,
-            found: out.len(),
-        });
-    }
-    if n == 0 {
+    if !matrix_fits(n, points.len(), out.len())? {
         return Ok(());
     }
     let mut ws = Workspace::new();
@@ -86,13 +92,7 @@ where
 {
     use rayon::prelude::*;
     let n = coords.vertex_count();
-    if out.len() != points.len() * n {
-        return Err(EvalError::BufferLength {
-            expected: points.len() * n,
-            found: out.len(),
-        });
-    }
-    if n == 0 {
+    if !matrix_fits(n, points.len(), out.len())? {
         return Ok(());
     }
     // Blocks of rows share a workspace; the block size keeps scheduling overhead negligible.

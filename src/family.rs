@@ -536,6 +536,22 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         2 * self.ridges.len() + 2 * self.facets.len() + self.pairs.len()
     }
 
+    /// The per-point scratch of the generic path, split by meaning.
+    fn split<'a>(&self, scalars: &'a mut [T]) -> Scratch<'a, T> {
+        let (nr, nf) = (self.ridges.len(), self.facets.len());
+        let (rho, rest) = scalars.split_at_mut(nr);
+        let (centre, rest) = rest.split_at_mut(nr);
+        let (heights, rest) = rest.split_at_mut(nf);
+        let (d, logs) = rest.split_at_mut(nf);
+        Scratch {
+            rho,
+            centre,
+            heights,
+            d,
+            logs,
+        }
+    }
+
     /// Fills the per-point quantities: differences, ridge distances, facet heights and `d`.
     /// Returns the vertex hit exactly, or the active facet with the smallest `d` and that `d`.
     fn prepare(
@@ -552,12 +568,13 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
                 return Prepared::Vertex(v);
             }
         }
-        let nr = self.ridges.len();
-        let nf = self.facets.len();
-        let (rho, rest) = scalars.split_at_mut(nr);
-        let (centre, rest) = rest.split_at_mut(nr);
-        let (heights, rest) = rest.split_at_mut(nf);
-        let dvals = &mut rest[..nf];
+        let Scratch {
+            rho,
+            centre,
+            heights,
+            d: dvals,
+            ..
+        } = self.split(scalars);
         for (r, out) in self.ridges.iter().zip(rho.iter_mut()) {
             let d = &diffs[r.origin];
             let s1 = r.across[0].dot(d);
@@ -701,6 +718,16 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
     }
 }
 
+/// Per-point quantities of the generic path: a distance per ridge (to its affine hull and to
+/// its centroid), a height and `d` per facet, a log-weight per pair (fallback only).
+struct Scratch<'a, T> {
+    rho: &'a mut [T],
+    centre: &'a mut [T],
+    heights: &'a mut [T],
+    d: &'a mut [T],
+    logs: &'a mut [T],
+}
+
 enum Prepared<T> {
     Vertex(usize),
     Off { facet: usize, d: T },
@@ -772,12 +799,13 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             self.facet_coordinates(facet, diffs, out);
             return Ok(());
         }
-        let nr = self.ridges.len();
-        let nf = self.facets.len();
-        let (_, rest) = scalars.split_at_mut(nr);
-        let (centre, rest) = rest.split_at_mut(nr);
-        let (heights, rest) = rest.split_at_mut(nf);
-        let (dvals, logs) = rest.split_at_mut(nf);
+        let Scratch {
+            centre,
+            heights,
+            d: dvals,
+            logs,
+            ..
+        } = self.split(scalars);
         let c_ref = match self.weighting {
             Weighting::RidgeDistance { alpha } if alpha != T::zero() => {
                 let it = self.pairs.iter().map(|p| centre[p.ridge]);
@@ -843,12 +871,12 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             }
             Prepared::Off { .. } => {}
         }
-        let nr = self.ridges.len();
-        let nf = self.facets.len();
-        let (_, rest) = scalars.split_at_mut(nr);
-        let (centre, rest) = rest.split_at_mut(nr);
-        let (heights, rest) = rest.split_at_mut(nf);
-        let dvals = &rest[..nf];
+        let Scratch {
+            centre,
+            heights,
+            d: dvals,
+            ..
+        } = self.split(scalars);
         // Undo the scaling by L: d ~ L^(N-1), V ~ L^N, c ~ L^alpha.
         let d_unit = self.scale.powi(N as i32 - 1);
         let c_unit = match self.weighting {

@@ -27,6 +27,8 @@
 //!   fall-off exponent `beta`;
 //! - [`classic`]: Wachspress, mean value and discrete harmonic coordinates
 //!   ([`FloaterHormannKos`], [`MeanValue2d`], [`MeanValue3d`]) behind the same interface;
+//! - [`shapes`]: standard shapes made in code (regular and star polygons, icospheres,
+//!   cross-polytopes, simplex boundaries);
 //! - [`batch`]: many points at once, sequentially, streamed, or in parallel (feature `rayon`);
 //! - [`Binding`]: cage deformation (bind points once, move the cage repeatedly);
 //! - [`BarycentricCoordinates`]: the interface that every construction implements, evaluated into
@@ -43,6 +45,7 @@ mod error;
 mod family;
 mod planar;
 mod shape;
+pub mod shapes;
 pub mod simplex;
 
 pub use classic::{FloaterHormannKos, MeanValue2d, MeanValue3d};

@@ -596,66 +596,6 @@ pub fn figure_14(cfg: &Config) -> Res {
 // ---------------------------------------------------------------------------------------
 // 3D
 
-/// The icosphere with `levels` subdivisions.
-fn icosphere(levels: usize) -> (Vec<P3>, Vec<[usize; 3]>) {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let mut v: Vec<P3> = [
-        [-1.0, t, 0.0],
-        [1.0, t, 0.0],
-        [-1.0, -t, 0.0],
-        [1.0, -t, 0.0],
-        [0.0, -1.0, t],
-        [0.0, 1.0, t],
-        [0.0, -1.0, -t],
-        [0.0, 1.0, -t],
-        [t, 0.0, -1.0],
-        [t, 0.0, 1.0],
-        [-t, 0.0, -1.0],
-        [-t, 0.0, 1.0],
-    ]
-    .iter()
-    .map(|p| Point::from(*p).normalize())
-    .collect();
-    let mut f: Vec<[usize; 3]> = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    for _ in 0..levels {
-        let mut mid = std::collections::HashMap::new();
-        let mut m = |a: usize, b: usize, v: &mut Vec<P3>| -> usize {
-            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
-                v.push(((v[a] + v[b]) * 0.5).normalize());
-                v.len() - 1
-            })
-        };
-        let mut g = Vec::new();
-        for [a, b, c] in f {
-            let (ab, bc, ca) = (m(a, b, &mut v), m(b, c, &mut v), m(c, a, &mut v));
-            g.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-        }
-        f = g;
-    }
-    (v, f)
-}
-
 /// A camera: yaw and pitch, orthographic, fitted to a box of half-size `half`.
 struct Camera {
     yaw: f64,
@@ -748,7 +688,7 @@ fn deform3(
 /// Figure 8: a mesh deformed by a closed triangle cage (ours, c = 1, beta = 1).
 pub fn figure_8(cfg: &Config) -> Res {
     // The mesh: a bumpy, elongated sphere.
-    let (s, tris) = icosphere(cfg.mesh + 1);
+    let (s, tris) = gbc::shapes::icosphere::<f64>(cfg.mesh + 1);
     let mesh: Vec<P3> = s
         .iter()
         .map(|p| {

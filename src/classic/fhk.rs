@@ -1,6 +1,6 @@
 //! The Floater–Hormann–Kós family (Section 3 of the paper).
 
-use super::{check_polygon, cross2, segment_coordinates};
+use super::{check_polygon, cross2, normalize, rescale, segment_coordinates};
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
 use crate::shape::power_of_two_scale;
@@ -175,16 +175,7 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
             return Ok(());
         }
         let total = self.raw(diffs, out)?;
-        if total == T::zero() || !total.is_finite() {
-            return Err(EvalError::Undefined);
-        }
-        for o in out.iter_mut() {
-            *o /= total;
-            if !o.is_finite() {
-                return Err(EvalError::Undefined);
-            }
-        }
-        Ok(())
+        normalize(out, total)
     }
 
     /// The weights `w_i` above, in the polygon's units. [`EvalError::OnBoundary`] on an edge or
@@ -204,11 +195,6 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
         self.raw(diffs, out)?;
         // Undo the scaling: c ~ L^alpha, numerator ~ L^2, denominator ~ L^4.
         let unit = (T::one() / self.inv_scale).powf(self.alpha - cast::<T>(2.0));
-        let mut total = T::zero();
-        for o in out.iter_mut() {
-            *o *= unit;
-            total += *o;
-        }
-        Ok(total)
+        Ok(rescale(out, unit))
     }
 }

@@ -15,7 +15,7 @@ pub use fhk::FloaterHormannKos;
 pub use mvc2d::MeanValue2d;
 pub use mvc3d::MeanValue3d;
 
-use crate::error::ShapeError;
+use crate::error::{EvalError, ShapeError};
 use crate::{Point, Real};
 
 /// Checks a closed polygon's vertices: at least three, finite, no zero-length edge.
@@ -51,4 +51,32 @@ pub(crate) fn segment_coordinates<T: Real>(da: &Point<T, 2>, db: &Point<T, 2>) -
     let len2 = e.norm_squared();
     let t = da.dot(&e) / len2; // position of x from a towards b
     (T::one() - t, t)
+}
+
+/// Normalizes homogeneous weights by their sum; [`EvalError::Undefined`] where the sum
+/// vanishes or a coordinate is not finite (a pole of the construction), never NaN.
+pub(crate) fn normalize<T: Real>(out: &mut [T], total: T) -> Result<(), EvalError> {
+    if total == T::zero() || !total.is_finite() {
+        return Err(EvalError::Undefined);
+    }
+    let mut ok = true;
+    for o in out.iter_mut() {
+        *o /= total;
+        ok &= o.is_finite();
+    }
+    if ok {
+        Ok(())
+    } else {
+        Err(EvalError::Undefined)
+    }
+}
+
+/// Multiplies the weights by `unit` (undoing the geometry's scaling) and returns their sum.
+pub(crate) fn rescale<T: Real>(out: &mut [T], unit: T) -> T {
+    let mut total = T::zero();
+    for o in out.iter_mut() {
+        *o *= unit;
+        total += *o;
+    }
+    total
 }

@@ -1,6 +1,6 @@
 //! Mean value coordinates for polygons (Floater 2003; Hormann & Floater 2006).
 
-use super::{check_polygon, cross2, segment_coordinates};
+use super::{check_polygon, cross2, normalize, rescale, segment_coordinates};
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
 use crate::shape::power_of_two_scale;
@@ -123,17 +123,8 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
         let (radii, tans) = scalars.split_at_mut(n);
         match self.compute(x, diffs, radii, tans, out) {
             Err(_) => Ok(()),
-            Ok(Some((total, _))) if total != T::zero() && total.is_finite() => {
-                for o in out.iter_mut() {
-                    *o /= total;
-                }
-                if out.iter().all(|o| o.is_finite()) {
-                    Ok(())
-                } else {
-                    Err(EvalError::Undefined)
-                }
-            }
-            Ok(_) => Err(EvalError::Undefined),
+            Ok(Some((total, _))) => normalize(out, total),
+            Ok(None) => Err(EvalError::Undefined),
         }
     }
 
@@ -150,15 +141,7 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
         let (radii, tans) = scalars.split_at_mut(n);
         match self.compute(x, diffs, radii, tans, out) {
             Err(facet) => Err(EvalError::OnBoundary { facet }),
-            Ok(Some((_, rmin))) => {
-                let unit = self.inv_scale / rmin;
-                let mut total = T::zero();
-                for o in out.iter_mut() {
-                    *o *= unit;
-                    total += *o;
-                }
-                Ok(total)
-            }
+            Ok(Some((_, rmin))) => Ok(rescale(out, self.inv_scale / rmin)),
             Ok(None) => Err(EvalError::Undefined),
         }
     }

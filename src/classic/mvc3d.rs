@@ -1,5 +1,6 @@
 //! Mean value coordinates for closed triangle meshes (Ju, Schaefer & Warren 2005).
 
+use super::{normalize, rescale};
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
 use crate::shape::{power_of_two_scale, ControlShape};
@@ -159,15 +160,7 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         let (units, dist) = workspace.buffers(n, n);
         match self.compute(x, units, dist, out) {
             Err(_) => Ok(()),
-            Ok(total) if total != T::zero() && total.is_finite() => {
-                out.iter_mut().for_each(|o| *o /= total);
-                if out.iter().all(|o| o.is_finite()) {
-                    Ok(())
-                } else {
-                    Err(EvalError::Undefined)
-                }
-            }
-            Ok(_) => Err(EvalError::Undefined),
+            Ok(total) => normalize(out, total),
         }
     }
 
@@ -183,14 +176,7 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         let (units, dist) = workspace.buffers(n, n);
         match self.compute(x, units, dist, out) {
             Err(facet) => Err(EvalError::OnBoundary { facet }),
-            Ok(_) => {
-                let mut total = T::zero();
-                for o in out.iter_mut() {
-                    *o *= self.inv_scale;
-                    total += *o;
-                }
-                Ok(total)
-            }
+            Ok(_) => Ok(rescale(out, self.inv_scale)),
         }
     }
 }

@@ -2,7 +2,6 @@
 #![allow(dead_code)]
 
 use gbc::{BarycentricCoordinates, Point, Real, Workspace};
-use std::f64::consts::PI;
 
 /// A small deterministic generator (SplitMix64) for shapes and points outside proptest.
 pub struct Rng(pub u64);
@@ -42,22 +41,11 @@ pub fn perturb<const N: usize>(
 }
 
 pub fn regular_polygon(n: usize, radius: f64) -> Vec<Point<f64, 2>> {
-    (0..n)
-        .map(|k| {
-            let t = 2.0 * PI * k as f64 / n as f64;
-            Point::<f64, 2>::new(radius * t.cos(), radius * t.sin())
-        })
-        .collect()
+    gbc::shapes::regular_polygon(n, radius)
 }
 
 pub fn star_polygon(n: usize) -> Vec<Point<f64, 2>> {
-    (0..n)
-        .map(|k| {
-            let t = 2.0 * PI * k as f64 / n as f64;
-            let r = if k % 2 == 0 { 1.0 } else { 0.5 };
-            Point::<f64, 2>::new(r * t.cos(), r * t.sin())
-        })
-        .collect()
+    gbc::shapes::star_polygon(n, 1.0, 0.5)
 }
 
 /// The skeleton of Figure 4 (0-based): vertices and its edge list, and the closed walk around it.
@@ -173,42 +161,12 @@ pub fn nonmanifold_sheet() -> (Vec<Point<f64, 3>>, Vec<[usize; 3]>) {
 
 /// The boundary of an N-simplex: vertices 0 and e_i, facets omitting one vertex each.
 pub fn simplex_boundary<const N: usize>() -> (Vec<Point<f64, N>>, Vec<[usize; N]>) {
-    let mut v = vec![Point::<f64, N>::zeros()];
-    for i in 0..N {
-        let mut p = Point::<f64, N>::zeros();
-        p[i] = 1.0;
-        v.push(p);
-    }
-    let facets = (0..=N)
-        .map(|skip| {
-            let mut f = [0usize; N];
-            let mut k = 0;
-            for i in 0..=N {
-                if i != skip {
-                    f[k] = i;
-                    k += 1;
-                }
-            }
-            f
-        })
-        .collect();
-    (v, facets)
+    gbc::shapes::simplex_boundary()
 }
 
 /// The boundary of the N-dimensional cross-polytope: vertices +-e_i, 2^N facets.
 pub fn cross_polytope<const N: usize>() -> (Vec<Point<f64, N>>, Vec<[usize; N]>) {
-    let mut v = Vec::new();
-    for i in 0..N {
-        for s in [1.0, -1.0] {
-            let mut p = Point::<f64, N>::zeros();
-            p[i] = s;
-            v.push(p);
-        }
-    }
-    let facets = (0..(1usize << N))
-        .map(|mask| std::array::from_fn(|i| 2 * i + ((mask >> i) & 1)))
-        .collect();
-    (v, facets)
+    gbc::shapes::cross_polytope()
 }
 
 /// An open complex: the cross-polytope boundary with the facets of one orthant-pair removed.
