@@ -95,11 +95,12 @@ where
     if !matrix_fits(n, points.len(), out.len())? {
         return Ok(());
     }
-    // Blocks of rows share a workspace; the block size keeps scheduling overhead negligible.
-    const BLOCK: usize = 256;
+    // Blocks of rows share a workspace: about eight blocks per thread, so scheduling costs
+    // nothing next to the work and the threads stay balanced.
+    let block = (points.len() / (rayon::current_num_threads() * 8)).clamp(64, 4096);
     points
-        .par_chunks(BLOCK)
-        .zip(out.par_chunks_mut(BLOCK * n))
+        .par_chunks(block)
+        .zip(out.par_chunks_mut(block * n))
         .try_for_each(|(pts, rows)| {
             let mut ws = Workspace::new();
             for (x, row) in pts.iter().zip(rows.chunks_exact_mut(n)) {
