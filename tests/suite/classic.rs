@@ -304,7 +304,7 @@ fn mean_value_3d_closed_meshes() {
         [3, 1, 5],
         [0, 3, 5],
     ];
-    for (v, f) in [(octahedron().0, octahedron_outward), dented_cube()] {
+    for (v, f) in [(octahedron().0, octahedron_outward.clone()), dented_cube()] {
         let m = MeanValue3d::new(v.clone(), f.clone()).unwrap();
         let mut rng = Rng(11);
         for _ in 0..300 {
@@ -322,16 +322,7 @@ fn mean_value_3d_closed_meshes() {
     }
     // Inside the convex octahedron, positive.
     let (v, _) = octahedron();
-    let f = vec![
-        [0, 2, 4],
-        [2, 1, 4],
-        [1, 3, 4],
-        [3, 0, 4],
-        [2, 0, 5],
-        [1, 2, 5],
-        [3, 1, 5],
-        [0, 3, 5],
-    ];
+    let f = octahedron_outward;
     let m = MeanValue3d::new(v, f).unwrap();
     let l = eval(&m, Point::from([0.1, 0.2, -0.1]));
     assert!(l.iter().all(|c| *c > 0.0));
