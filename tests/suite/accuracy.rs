@@ -93,6 +93,37 @@ fn accuracy_2d() {
 }
 
 #[test]
+fn accuracy_2d_random_polygons() {
+    let mut rng = Rng(2024);
+    for n in [5usize, 13, 31] {
+        // Random radii and angles: non-convex, uneven edge lengths.
+        let mut angles: Vec<f64> = (0..n)
+            .map(|_| rng.uniform(0.0, std::f64::consts::TAU))
+            .collect();
+        angles.sort_by(f64::total_cmp);
+        let v: Vec<Point<f64, 2>> = angles
+            .iter()
+            .map(|t| {
+                let r = rng.uniform(0.3, 1.0);
+                Point::from([r * t.cos(), r * t.sin()])
+            })
+            .collect();
+        check(
+            "random polygon",
+            ControlShape::polygon(v.clone()).unwrap(),
+            1,
+            None,
+        );
+        check(
+            "random polygon c=r beta=2",
+            ControlShape::polygon(v).unwrap(),
+            2,
+            Some(1),
+        );
+    }
+}
+
+#[test]
 fn accuracy_3d() {
     let mut rng = Rng(31);
     let (v, f) = dented_cube();
@@ -112,6 +143,13 @@ fn accuracy_3d() {
     check("sheet c=r", ControlShape::new(v, f).unwrap(), 1, Some(1));
     let (v, f) = open_sheet();
     check("open sheet", ControlShape::new(v, f).unwrap(), 1, None);
+    let (v, f) = gbc::shapes::icosphere::<f64>(1);
+    check(
+        "icosphere 42",
+        ControlShape::new(perturb(&v, &mut rng, 0.05), f).unwrap(),
+        2,
+        Some(1),
+    );
 }
 
 #[test]
