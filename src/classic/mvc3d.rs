@@ -8,21 +8,39 @@ use crate::{cast, Point, Real};
 use std::collections::HashMap;
 
 /// Mean value coordinates for a closed, consistently oriented triangle mesh (Ju, Schaefer &
-/// Warren 2005), with their robust evaluation: per triangle, the spherical angles `theta_i`
-/// from `|u_{i+1} - u_{i-1}|` (unit vectors towards the vertices), and
+/// Warren 2005). Per triangle, with `a_k = P_k - X`, the integral of the unit normal over the
+/// triangle's projection on the unit sphere around `X` is `m = 1/2 sum_k theta_k n_k`
+/// (`theta_k` the angle the edge opposite `k` subtends, `n_k` the unit normal of the plane
+/// through `X` and that edge); writing `m = sum_k lambda_k a_k / |a_k|` gives the weights
 ///
 /// ```text
-/// w_i += (theta_i - c_{i+1} theta_{i-1} - c_{i-1} theta_{i+1}) / (d_i sin(theta_{i+1}) s_{i-1})
+/// w_k += lambda_k / |a_k| = ((a_{k+1} x a_{k+2}) . m) / det(a_0, a_1, a_2)
 /// ```
 ///
-/// A point on a triangle gets that triangle's barycentric coordinates, a point at a vertex the
-/// unit coordinate; a triangle in whose plane the point lies (outside it) contributes nothing,
-/// as in the paper's pseudocode. Open meshes are rejected: the coordinates lose linear
-/// precision without a closed cage.
+/// The cross products are taken against the exact edge vectors
+/// (`a_{k+1} x a_{k+2} = a_{k+1} x (P_{k+2} - P_{k+1})`), the angles with `atan2`, and the
+/// determinant from the triangle's normal, so nothing cancels far from the mesh (unlike the
+/// `sqrt(1 - c^2)` of the paper's pseudocode). As in the paper's robust treatment, a point on a
+/// triangle gets that triangle's barycentric coordinates, a point at a vertex the unit
+/// coordinate, and a triangle in whose plane the point lies (outside it) contributes nothing.
+/// Open meshes are rejected: the coordinates lose linear precision without a closed cage.
 #[derive(Clone, Debug)]
 pub struct MeanValue3d<T: Real> {
     shape: ControlShape<T, 3>,
+    triangles: Vec<Triangle<T>>,
     inv_scale: T,
+}
+
+/// A triangle's precomputed geometry (scaled to unit size).
+#[derive(Clone, Debug)]
+struct Triangle<T: Real> {
+    vertices: [usize; 3],
+    /// `edges[k] = p_{k+2} - p_{k+1}`: the edge opposite vertex `k`.
+    edges: [Point<T, 3>; 3],
+    /// `(p_1 - p_0) x (p_2 - p_0)`.
+    normal: Point<T, 3>,
+    /// Below this `|det|` a point is in the triangle's plane (within rounding).
+    on_plane: T,
 }
 
 impl<T: Real> MeanValue3d<T> {
@@ -57,9 +75,28 @@ impl<T: Real> MeanValue3d<T> {
             }
         }
         let scale = power_of_two_scale(shape.vertices());
+        let inv_scale = T::one() / scale;
+        let eps = T::default_epsilon();
+        let triangles = shape
+            .facets()
+            .iter()
+            .map(|&vertices| {
+                let p = vertices.map(|v| shape.vertices()[v] * inv_scale);
+                let edges = std::array::from_fn(|k| p[(k + 2) % 3] - p[(k + 1) % 3]);
+                let normal = (p[1] - p[0]).cross(&(p[2] - p[0]));
+                let size = (p[1] - p[0]).norm().max((p[2] - p[0]).norm());
+                Triangle {
+                    vertices,
+                    edges,
+                    normal,
+                    on_plane: cast::<T>(8.0) * eps * normal.norm() * size,
+                }
+            })
+            .collect();
         Ok(Self {
             shape,
-            inv_scale: T::one() / scale,
+            triangles,
+            inv_scale,
         })
     }
     /// The mesh.
@@ -72,70 +109,56 @@ impl<T: Real> MeanValue3d<T> {
     fn compute(
         &self,
         x: &Point<T, 3>,
-        units: &mut [Point<T, 3>],
+        diffs: &mut [Point<T, 3>],
         dist: &mut [T],
         out: &mut [T],
     ) -> Result<T, usize> {
-        for ((u, d), v) in units
+        for ((a, d), v) in diffs
             .iter_mut()
             .zip(dist.iter_mut())
             .zip(self.shape.vertices())
         {
-            let diff = (v - x) * self.inv_scale;
-            *d = diff.norm();
-            *u = if *d > T::zero() { diff / *d } else { diff };
+            *a = (v - x) * self.inv_scale;
+            *d = a.norm();
         }
         out.iter_mut().for_each(|o| *o = T::zero());
         if let Some(v) = dist.iter().position(|d| *d == T::zero()) {
             out[v] = T::one();
             return Err(0);
         }
-        let eps = T::default_epsilon();
-        let two = cast::<T>(2.0);
-        for (ti, t) in self.shape.facets().iter().enumerate() {
-            // On the triangle (within rounding): its barycentric coordinates.
-            let p = |k: usize| self.shape.vertices()[t[k]] * self.inv_scale;
-            let xs = x * self.inv_scale;
-            let normal = (p(1) - p(0)).cross(&(p(2) - p(0)));
-            let areas: [T; 3] = std::array::from_fn(|k| {
-                (p((k + 1) % 3) - xs)
-                    .cross(&(p((k + 2) % 3) - xs))
-                    .dot(&normal)
-            });
-            let height = normal.dot(&(xs - p(0)));
-            let nn = normal.norm();
-            let size = (p(1) - p(0)).norm().max((p(2) - p(0)).norm());
-            let on_plane = height.abs() <= cast::<T>(8.0) * eps * nn * size;
-            if on_plane && areas.iter().all(|a| *a >= T::zero()) {
-                let s = areas[0] + areas[1] + areas[2];
-                out.iter_mut().for_each(|o| *o = T::zero());
-                for k in 0..3 {
-                    out[t[k]] = areas[k] / s;
+        let half = cast::<T>(0.5);
+        for (ti, t) in self.triangles.iter().enumerate() {
+            let a = t.vertices.map(|v| diffs[v]);
+            // c_k = a_{k+1} x a_{k+2}, computed against the exact edge: no cancellation far away.
+            let c: [Point<T, 3>; 3] = std::array::from_fn(|k| a[(k + 1) % 3].cross(&t.edges[k]));
+            // det(a_0, a_1, a_2) = a_0 . ((p_1 - p_0) x (p_2 - p_0)).
+            let det = t.normal.dot(&a[0]);
+            if det.abs() <= t.on_plane {
+                if c.iter().all(|ck| ck.dot(&t.normal) >= T::zero()) {
+                    // On the triangle (within rounding): its barycentric coordinates.
+                    let areas = c.map(|ck| ck.dot(&t.normal));
+                    let s = areas[0] + areas[1] + areas[2];
+                    out.iter_mut().for_each(|o| *o = T::zero());
+                    for k in 0..3 {
+                        out[t.vertices[k]] = areas[k] / s;
+                    }
+                    return Err(ti);
                 }
-                return Err(ti);
+                continue; // in the triangle's plane, outside it: no contribution
             }
-            let theta: [T; 3] = std::array::from_fn(|k| {
-                let l = (units[t[(k + 1) % 3]] - units[t[(k + 2) % 3]]).norm();
-                two * (l / two).min(T::one()).asin()
-            });
-            let h = (theta[0] + theta[1] + theta[2]) / two;
-            let sin_t: [T; 3] = std::array::from_fn(|k| theta[k].sin());
-            let c: [T; 3] = std::array::from_fn(|k| {
-                two * h.sin() * (h - theta[k]).sin() / (sin_t[(k + 1) % 3] * sin_t[(k + 2) % 3])
-                    - T::one()
-            });
-            let det = nalgebra::Matrix3::from_columns(&[units[t[0]], units[t[1]], units[t[2]]])
-                .determinant();
-            let sign = if det < T::zero() { -T::one() } else { T::one() };
-            let s: [T; 3] =
-                std::array::from_fn(|k| sign * (T::one() - c[k] * c[k]).max(T::zero()).sqrt());
-            if s.iter().any(|v| v.abs() <= eps) || sin_t.iter().any(|v| *v == T::zero()) {
-                continue; // x lies in the triangle's plane, outside it
-            }
+            // m: the integral of the unit normal over the spherical triangle,
+            // 1/2 sum_k theta_k n_k with theta_k the angle subtended by edge k.
+            let mut m = Point::<T, 3>::zeros();
             for k in 0..3 {
-                let (k1, k2) = ((k + 1) % 3, (k + 2) % 3);
-                let num = theta[k] - c[k1] * theta[k2] - c[k2] * theta[k1];
-                out[t[k]] += num / (dist[t[k]] * sin_t[k1] * s[k2]);
+                let len = c[k].norm();
+                if len > T::zero() {
+                    let theta = len.atan2(a[(k + 1) % 3].dot(&a[(k + 2) % 3]));
+                    m += c[k] * (half * theta / len);
+                }
+            }
+            // m = sum_k lambda_k u_k, lambda_k = (n_k . m) / (n_k . u_k); w_k = lambda_k / d_k.
+            for k in 0..3 {
+                out[t.vertices[k]] += c[k].dot(&m) / det;
             }
         }
         Ok(out.iter().fold(T::zero(), |a, b| a + *b))
@@ -157,8 +180,8 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
     ) -> Result<(), EvalError> {
         let n = self.vertex_count();
         check_query(x, out, n)?;
-        let (units, dist) = workspace.buffers(n, n);
-        match self.compute(x, units, dist, out) {
+        let (diffs, dist) = workspace.buffers(n, n);
+        match self.compute(x, diffs, dist, out) {
             Err(_) => Ok(()),
             Ok(total) => normalize(out, total),
         }
@@ -173,8 +196,8 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
     ) -> Result<T, EvalError> {
         let n = self.vertex_count();
         check_query(x, out, n)?;
-        let (units, dist) = workspace.buffers(n, n);
-        match self.compute(x, units, dist, out) {
+        let (diffs, dist) = workspace.buffers(n, n);
+        match self.compute(x, diffs, dist, out) {
             Err(facet) => Err(EvalError::OnBoundary { facet }),
             Ok(_) => Ok(rescale(out, self.inv_scale)),
         }

@@ -77,8 +77,18 @@ fn tetrahedron_gives_barycentric_coordinates() {
         let mu = mat.lu().solve(&(x - v[0])).unwrap();
         let b = [1.0 - mu.sum(), mu[0], mu[1], mu[2]];
         let s = b.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-        // The published evaluation loses digits outside the cage (sqrt(1 - c^2) cancels).
-        assert!(max_diff(&eval(&m, x), &b) < 1e-9 * s, "{x:?}");
+        assert!(max_diff(&eval(&m, x), &b) < 1e-12 * s, "{x:?}");
+    }
+    // Far away too: the cross products against exact edges keep their digits (the paper's
+    // sqrt(1 - c^2) form loses about 1e-5 at 1e3 and everything at 1e4). The far field of mean
+    // value coordinates still loses digits like the distance cubed.
+    for r in [1e2, 1e3] {
+        let x = rng.unit::<3>() * r;
+        let mat = nalgebra::Matrix3::from_columns(&[v[1] - v[0], v[2] - v[0], v[3] - v[0]]);
+        let mu = mat.lu().solve(&(x - v[0])).unwrap();
+        let b = [1.0 - mu.sum(), mu[0], mu[1], mu[2]];
+        let s = b.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        assert!(max_diff(&eval(&m, x), &b) < 1e-8 * s, "r = {r}");
     }
 }
 
