@@ -115,4 +115,18 @@ proptest! {
         let x = Point::<f32, 2>::from([x[0], x[1]]);
         prop_assert!(property_error(&c, &v, &x) < 2e-5);
     }
+
+    /// f32 in 3D and 4D, with f32 tolerances.
+    #[test]
+    fn properties_f32_3d_4d(kind in 0usize..4, seed in any::<u64>(), beta in 1.0f32..3.0,
+                            x in prop::collection::vec(-2.0f32..2.0, 4)) {
+        let s64 = topology_3d(kind, seed);
+        let v = to_f32(s64.vertices());
+        let c = YanSchaefer::new(ControlShape::<f32, 3>::new(v.clone(), s64.facets().to_vec()).unwrap(), beta, Weighting::Unit).unwrap();
+        prop_assert!(property_error(&c, &v, &Point::<f32, 3>::from([x[0], x[1], x[2]])) < 2e-5);
+        let s64 = topology_nd::<4>(kind % 3, seed);
+        let v = to_f32(s64.vertices());
+        let c = YanSchaefer::new(ControlShape::<f32, 4>::new(v.clone(), s64.facets().to_vec()).unwrap(), beta, Weighting::ridge_distance(1.0)).unwrap();
+        prop_assert!(property_error(&c, &v, &Point::<f32, 4>::from([x[0], x[1], x[2], x[3]])) < 2e-5);
+    }
 }
