@@ -675,6 +675,43 @@ fn write_obj(cfg: &Config, name: &str, v: &[P3], f: &[[usize; 3]]) -> Res {
     Ok(())
 }
 
+/// A 3D figure: a mesh before and after, with its control shape drawn as a wireframe.
+struct Scene3<'a> {
+    cam: Camera,
+    mesh: &'a [P3],
+    deformed: &'a [P3],
+    tris: &'a [[usize; 3]],
+    control: &'a [P3],
+    moved: &'a [P3],
+    control_tris: &'a [[usize; 3]],
+    colour: Rgb,
+}
+
+impl Scene3<'_> {
+    /// Writes `png` (before and after side by side) and `obj` (the deformed mesh).
+    fn save(&self, cfg: &Config, png: &str, obj: &str, what: &str) -> Res {
+        let edges = edges_of(self.control_tris);
+        let a = render(
+            &self.cam,
+            self.mesh,
+            self.tris,
+            self.control,
+            &edges,
+            self.colour,
+        );
+        let b = render(
+            &self.cam,
+            self.deformed,
+            self.tris,
+            self.moved,
+            &edges,
+            self.colour,
+        );
+        save(cfg, png, &row(&[a, b]), what)?;
+        write_obj(cfg, obj, self.deformed, self.tris)
+    }
+}
+
 /// Binds `mesh` to `coords` and deforms it for the cage positions `moved`.
 fn deform3(
     coords: &dyn BarycentricCoordinates<f64, 3>,
@@ -737,12 +774,17 @@ pub fn figure_8(cfg: &Config) -> Res {
         half: 1.9,
         px: cfg.panel,
     };
-    let ce = edges_of(&ctris);
-    let colour = Rgb(230, 190, 120);
-    let a = render(&cam, &mesh, &tris, &cage, &ce, colour);
-    let b = render(&cam, &deformed, &tris, &moved, &ce, colour);
-    save(cfg, "figure08_cage_deformation.png", &row(&[a, b]), "Figure 8: a mesh in a closed triangle cage, and deformed by twisting and bending the cage (ours, c = 1, beta = 1)")?;
-    write_obj(cfg, "figure08_deformed.obj", &deformed, &tris)
+    let scene = Scene3 {
+        cam,
+        mesh: &mesh,
+        deformed: &deformed,
+        tris: &tris,
+        control: &cage,
+        moved: &moved,
+        control_tris: &ctris,
+        colour: Rgb(230, 190, 120),
+    };
+    scene.save(cfg, "figure08_cage_deformation.png", "figure08_deformed.obj", "Figure 8: a mesh in a closed triangle cage, and deformed by twisting and bending the cage (ours, c = 1, beta = 1)")
 }
 
 /// Figure 11: a tube deformed by a non-manifold triangle sheet inside it (ours, c = 1, beta = 2).
@@ -812,10 +854,15 @@ pub fn figure_11(cfg: &Config) -> Res {
         half: 1.8,
         px: cfg.panel,
     };
-    let se = edges_of(&stris);
-    let colour = Rgb(170, 200, 140);
-    let a = render(&cam, &mesh, &tris, &sheet, &se, colour);
-    let b = render(&cam, &deformed, &tris, &moved, &se, colour);
-    save(cfg, "figure11_sheet_deformation.png", &row(&[a, b]), "Figure 11: a tube around a non-manifold sheet (three fins on one spine), bent by bending the sheet (ours, beta = 2)")?;
-    write_obj(cfg, "figure11_deformed.obj", &deformed, &tris)
+    let scene = Scene3 {
+        cam,
+        mesh: &mesh,
+        deformed: &deformed,
+        tris: &tris,
+        control: &sheet,
+        moved: &moved,
+        control_tris: &stris,
+        colour: Rgb(170, 200, 140),
+    };
+    scene.save(cfg, "figure11_sheet_deformation.png", "figure11_deformed.obj", "Figure 11: a tube around a non-manifold sheet (three fins on one spine), bent by bending the sheet (ours, beta = 2)")
 }
