@@ -1,29 +1,46 @@
-//! Times the 2D Yan–Schaefer evaluation on a regular polygon (a quick profiling aid; the
-//! reference numbers come from `cargo bench`).
-use gbc::{BarycentricCoordinates, ControlShape, Point, Workspace, YanSchaefer};
+//! Times the 2D Yan–Schaefer evaluation on a regular polygon, one point at a time and in a
+//! batch (a quick profiling aid; the reference numbers come from `cargo bench`).
+//!
+//! `cargo run --release --example profile_ring -- [n] [points]`
+use gbc::batch::evaluate_batch;
+use gbc::{shapes, BarycentricCoordinates, ControlShape, Point, Workspace, YanSchaefer};
+use std::time::Instant;
+
 fn main() {
-    let n: usize = std::env::args()
-        .nth(1)
-        .and_then(|a| a.parse().ok())
-        .unwrap_or(128);
-    let v: Vec<Point<f64, 2>> = (0..n)
-        .map(|k| {
-            let t = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
-            Point::from([t.cos(), t.sin()])
+    let mut args = std::env::args().skip(1).filter_map(|a| a.parse().ok());
+    let n: usize = args.next().unwrap_or(128);
+    let m: usize = args.next().unwrap_or(20_000);
+    let c = YanSchaefer::standard(ControlShape::polygon(shapes::regular_polygon(n, 1.0)).unwrap())
+        .unwrap();
+    let points: Vec<Point<f64, 2>> = (0..m)
+        .map(|i| {
+            let t = i as f64 / m as f64;
+            Point::from([2.4 * t - 1.2, 1.2 - 2.4 * ((t * 7919.0) % 1.0)])
         })
         .collect();
-    let c = YanSchaefer::standard(ControlShape::polygon(v).unwrap()).unwrap();
+    let per = |start: Instant| start.elapsed().as_nanos() as f64 / (m * n) as f64;
+
+    // The best of five runs of each.
+    let (mut single, mut batch) = (f64::INFINITY, f64::INFINITY);
     let mut ws = Workspace::new();
-    let mut out = vec![0.0; n];
-    let m = 20_000;
-    let start = std::time::Instant::now();
+    let mut row = vec![0.0; n];
     let mut acc = 0.0;
-    for i in 0..m {
-        let t = i as f64 / m as f64;
-        let x = Point::from([2.4 * t - 1.2, 1.2 - 2.4 * ((t * 7919.0) % 1.0)]);
-        c.evaluate(&x, &mut ws, &mut out).unwrap();
-        acc += out[0];
+    let mut out = vec![1.0; m * n];
+    for _ in 0..5 {
+        acc = 0.0;
+        let start = Instant::now();
+        for x in &points {
+            c.evaluate(x, &mut ws, &mut row).unwrap();
+            acc += row[0];
+        }
+        single = single.min(per(start));
+        let start = Instant::now();
+        evaluate_batch(&c, &points, &mut out).unwrap();
+        batch = batch.min(per(start));
     }
-    let ns = start.elapsed().as_nanos() as f64 / (m * n) as f64;
-    println!("{ns:.2} ns per point per vertex (n = {n}, checksum {acc:.6})");
+    let check: f64 = out.iter().step_by(n).sum();
+    println!(
+        "n = {n}: {single:.2} ns per point per vertex one by one, {batch:.2} in a batch \
+         (checksums {acc:.6} {check:.6})"
+    );
 }

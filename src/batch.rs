@@ -1,21 +1,9 @@
 //! Batch evaluation: many points at once, into a dense row-major matrix (points x vertices), a
 //! caller's buffer, or a stream of rows; in parallel on all cores with the `rayon` feature.
 
-use crate::coordinates::{BarycentricCoordinates, Workspace};
+use crate::coordinates::{rows_fit, BarycentricCoordinates, Workspace};
 use crate::error::EvalError;
 use crate::{Point, Real};
-
-/// Checks the output length of a points x vertices matrix; `Ok(false)` when there is nothing
-/// to compute (no vertices).
-fn matrix_fits(vertices: usize, points: usize, len: usize) -> Result<bool, EvalError> {
-    if len != points * vertices {
-        return Err(EvalError::BufferLength {
-            expected: points * vertices,
-            found: len,
-        });
-    }
-    Ok(vertices > 0)
-}
 
 /// Evaluates `coords` at every point into `out`, row by row: `out[i * n .. (i + 1) * n]` holds
 /// the coordinates of `points[i]`, with `n = coords.vertex_count()`.
@@ -31,15 +19,7 @@ where
     T: Real,
     C: BarycentricCoordinates<T, N> + ?Sized,
 {
-    let n = coords.vertex_count();
-    if !matrix_fits(n, points.len(), out.len())? {
-        return Ok(());
-    }
-    let mut ws = Workspace::new();
-    for (x, row) in points.iter().zip(out.chunks_exact_mut(n)) {
-        coords.evaluate(x, &mut ws, row)?;
-    }
-    Ok(())
+    coords.evaluate_rows(points, &mut Workspace::new(), out)
 }
 
 /// The coordinates at every point as a new row-major matrix (`points.len() * n` values).
@@ -69,13 +49,38 @@ where
     I: IntoIterator<Item = Point<T, N>>,
     F: FnMut(usize, &[T]),
 {
+    // Points are evaluated in small blocks (so kernels for several points at a time apply);
+    // the sink still sees every row in order, and the rows before a failing point.
+    const BLOCK: usize = 16;
+    let n = coords.vertex_count();
     let mut ws = Workspace::new();
-    let mut row = vec![T::zero(); coords.vertex_count()];
-    for (i, x) in points.into_iter().enumerate() {
-        coords.evaluate(&x, &mut ws, &mut row)?;
-        sink(i, &row);
+    let mut block: Vec<Point<T, N>> = Vec::with_capacity(BLOCK);
+    let mut rows = vec![T::zero(); BLOCK * n];
+    let mut first = 0;
+    let mut flush = |block: &mut Vec<Point<T, N>>, first: usize| -> Result<(), EvalError> {
+        let rows = &mut rows[..block.len() * n];
+        if n > 0 && coords.evaluate_rows(block, &mut ws, rows).is_ok() {
+            for (k, row) in rows.chunks_exact(n).enumerate() {
+                sink(first + k, row);
+            }
+        } else {
+            let row = &mut rows[..n];
+            for (k, x) in block.iter().enumerate() {
+                coords.evaluate(x, &mut ws, row)?;
+                sink(first + k, row);
+            }
+        }
+        block.clear();
+        Ok(())
+    };
+    for x in points {
+        block.push(x);
+        if block.len() == BLOCK {
+            flush(&mut block, first)?;
+            first += BLOCK;
+        }
     }
-    Ok(())
+    flush(&mut block, first)
 }
 
 /// [`evaluate_batch`] on all cores (rayon): the same rows, bit for bit, as the sequential
@@ -92,7 +97,7 @@ where
 {
     use rayon::prelude::*;
     let n = coords.vertex_count();
-    if !matrix_fits(n, points.len(), out.len())? {
+    if !rows_fit(n, points.len(), out.len())? {
         return Ok(());
     }
     // Blocks of rows share a workspace: about eight blocks per thread, so scheduling costs
@@ -101,11 +106,5 @@ where
     points
         .par_chunks(block)
         .zip(out.par_chunks_mut(block * n))
-        .try_for_each(|(pts, rows)| {
-            let mut ws = Workspace::new();
-            for (x, row) in pts.iter().zip(rows.chunks_exact_mut(n)) {
-                coords.evaluate(x, &mut ws, row)?;
-            }
-            Ok(())
-        })
+        .try_for_each(|(pts, rows)| coords.evaluate_rows(pts, &mut Workspace::new(), rows))
 }

@@ -57,6 +57,18 @@ pub(crate) fn check_query<T: Real, const N: usize>(
     Ok(())
 }
 
+/// Checks the length of a points x vertices matrix; `Ok(false)` when there is nothing to
+/// compute (no vertices).
+pub(crate) fn rows_fit(vertices: usize, points: usize, len: usize) -> Result<bool, EvalError> {
+    if Some(len) != points.checked_mul(vertices) {
+        return Err(EvalError::BufferLength {
+            expected: points.saturating_mul(vertices),
+            found: len,
+        });
+    }
+    Ok(vertices > 0)
+}
+
 /// Generalized barycentric coordinates over a control shape: one function `lambda_v(x)` per
 /// vertex `v`, with partition of unity (`sum lambda_v = 1`) and linear precision
 /// (`sum lambda_v P_v = x`).
@@ -80,6 +92,29 @@ pub trait BarycentricCoordinates<T: Real, const N: usize> {
         workspace: &mut Workspace<T, N>,
         out: &mut [T],
     ) -> Result<(), EvalError>;
+
+    /// The coordinates at each of `points` into consecutive rows of `out`: `out[i * n..(i + 1) *
+    /// n]` for `points[i]`, with `n` the [`vertex_count`](Self::vertex_count). The values are
+    /// those of [`evaluate`](Self::evaluate) at each point, bit for bit; constructions with a
+    /// kernel for several points at a time (the family on closed polygons) override this.
+    ///
+    /// Fails with [`EvalError::BufferLength`] if `out.len() != points.len() * n`, or with the
+    /// first failing point's error (the rows before it are filled).
+    fn evaluate_rows(
+        &self,
+        points: &[Point<T, N>],
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+    ) -> Result<(), EvalError> {
+        let n = self.vertex_count();
+        if !rows_fit(n, points.len(), out.len())? {
+            return Ok(());
+        }
+        for (x, row) in points.iter().zip(out.chunks_exact_mut(n)) {
+            self.evaluate(x, workspace, row)?;
+        }
+        Ok(())
+    }
 
     /// The homogeneous weights `w_v(x)` (with `lambda_v = w_v / W`) written into `out`; returns
     /// their sum `W`.

@@ -29,7 +29,7 @@
 //! - on a facet (`d_f` below `eps^2` of the shape's size) the facet's barycentric coordinates are
 //!   returned, and at a vertex the unit coordinate.
 
-use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
+use crate::coordinates::{check_query, rows_fit, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
 use crate::planar::{CornerInput, Planar, PlanarResult, PlanarWeight, Ring};
 use crate::shape::{power_of_two_scale, ControlShape};
@@ -762,6 +762,34 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
             }
         }
         self.evaluate_rescaled(x, workspace, out)
+    }
+
+    /// The coordinates at many points, equal bit for bit to [`evaluate`](Self::evaluate) at
+    /// each. On a closed polygon (the `polygon` constructor) with beta in {1, 2} and c in
+    /// {1, r, r^2}, points go through a kernel that evaluates four at a time.
+    fn evaluate_rows(
+        &self,
+        points: &[Point<T, N>],
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+    ) -> Result<(), EvalError> {
+        let n = self.vertex_count();
+        if !rows_fit(n, points.len(), out.len())? {
+            return Ok(());
+        }
+        let mut done = 0;
+        if let Some(ring) = &self.ring {
+            done = ring.evaluate_rows(points, out, |i, row| {
+                self.evaluate(&points[i], workspace, row)
+            })?;
+        }
+        for (x, row) in points[done..]
+            .iter()
+            .zip(out[done * n..].chunks_exact_mut(n))
+        {
+            self.evaluate(x, workspace, row)?;
+        }
+        Ok(())
     }
 
     /// The paper's homogeneous weights `w_P` (Eq. 7, 11, 13; with the dimension constant kappa

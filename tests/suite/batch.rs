@@ -2,7 +2,10 @@
 
 use super::common::*;
 use gbc::batch::{coordinate_matrix, evaluate_batch, for_each_row, par_evaluate_batch};
-use gbc::{BarycentricCoordinates, ControlShape, EvalError, MeanValue2d, Point, YanSchaefer};
+use gbc::{
+    BarycentricCoordinates, ControlShape, EvalError, MeanValue2d, Point, Weighting, Workspace,
+    YanSchaefer,
+};
 
 #[test]
 fn batch_parallel_and_streaming_agree() {
@@ -33,4 +36,98 @@ fn batch_parallel_and_streaming_agree() {
             Err(EvalError::BufferLength { .. })
         ));
     }
+}
+
+/// Points that exercise every branch of the closed-polygon kernels: random points inside and
+/// around, points at and next to vertices and segments (where single points snap to the
+/// boundary), far points, and points far enough out to leave the fast range.
+fn probing_points(v: &[Point<f64, 2>], rng: &mut Rng) -> Vec<Point<f64, 2>> {
+    let n = v.len();
+    let mut pts: Vec<Point<f64, 2>> = (0..203).map(|_| rng.point::<2>(1.5)).collect();
+    for k in 0..n {
+        let (a, b) = (v[k], v[(k + 1) % n]);
+        let t = rng.uniform(0.0, 1.0);
+        let on = a + (b - a) * t;
+        let normal = Point::from([a[1] - b[1], b[0] - a[0]]);
+        pts.push(a);
+        pts.push(on);
+        for h in [1e-300, 1e-17, 1e-9, 1e-3] {
+            pts.push(on + normal * h);
+            pts.push(on - normal * h);
+            pts.push(a + normal * h);
+        }
+    }
+    for s in [1e3, 1e8, 1e15, 1e40, 1e150, 1e200, 1e300] {
+        pts.push(Point::from([s, -0.5 * s]));
+        pts.push(Point::from([-s, 1.0]));
+    }
+    // Shuffle, so special points share blocks with ordinary ones.
+    for i in (1..pts.len()).rev() {
+        pts.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
+    }
+    pts
+}
+
+#[test]
+fn block_kernel_rows_equal_single_points_bit_for_bit() {
+    let mut rng = Rng(7);
+    for n in [3, 4, 5, 6, 7, 8, 9, 13, 32, 61] {
+        let mut shapes = vec![
+            regular_polygon(n, 1.0),
+            perturb(&regular_polygon(n, 1.0), &mut rng, 0.1),
+        ];
+        if n >= 6 && n % 2 == 0 {
+            shapes.push(star_polygon(n));
+        }
+        for v in shapes {
+            let pts = probing_points(&v, &mut rng);
+            for alpha in [0.0, 1.0, 2.0] {
+                for beta in [1.0, 2.0] {
+                    let c = YanSchaefer::new(
+                        ControlShape::polygon(v.clone()).unwrap(),
+                        beta,
+                        Weighting::RidgeDistance { alpha },
+                    )
+                    .unwrap();
+                    let rows = coordinate_matrix(&c, &pts).unwrap();
+                    let mut ws = Workspace::new();
+                    let mut row = vec![0.0; n];
+                    for (i, x) in pts.iter().enumerate() {
+                        c.evaluate(x, &mut ws, &mut row).unwrap();
+                        let got = &rows[i * n..(i + 1) * n];
+                        assert!(
+                            got.iter()
+                                .zip(&row)
+                                .all(|(a, b)| a.to_bits() == b.to_bits()),
+                            "n = {n}, alpha = {alpha}, beta = {beta}, x = {x:?}:\n{got:?}\n{row:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn block_kernel_in_f32_and_with_failing_points() {
+    let v: Vec<Point<f32, 2>> = gbc::shapes::star_polygon(10, 1.0f32, 0.5);
+    let c = YanSchaefer::standard(ControlShape::polygon(v).unwrap()).unwrap();
+    let mut rng = Rng(3);
+    let pts: Vec<Point<f32, 2>> = (0..101)
+        .map(|_| rng.point::<2>(1.3).cast::<f32>())
+        .collect();
+    let rows = coordinate_matrix(&c, &pts).unwrap();
+    for (i, x) in pts.iter().enumerate() {
+        let single = c.coordinates(x).unwrap();
+        assert_eq!(&rows[i * 10..(i + 1) * 10], &single[..]);
+    }
+    // A NaN in the middle of a block: the rows before it are filled, the error names it.
+    let mut bad = pts.clone();
+    bad[6][1] = f32::NAN;
+    let mut out = vec![-1.0f32; bad.len() * 10];
+    assert!(matches!(
+        evaluate_batch(&c, &bad, &mut out),
+        Err(EvalError::NonFinitePoint { axis: 1 })
+    ));
+    assert_eq!(&out[..60], &rows[..60]);
 }

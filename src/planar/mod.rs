@@ -15,6 +15,8 @@
 
 use crate::{Point, Real};
 
+mod block;
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum PlanarWeight {
     Unit,

@@ -1,0 +1,446 @@
+//! The ring kernel for [`LANES`] query points at once, in one fused pass over the vertices.
+//!
+//! [`Ring::evaluate`] runs one point through several vectorized passes over per-vertex arrays;
+//! here each vertex's data is loaded once and applied to `LANES` points held side by side (the
+//! lanes of one SIMD register after vectorization), and every intermediate value — vertex
+//! distances, `1 / d` and `A2` of the segment, the corner weight and its three contributions —
+//! lives in registers, carried from one vertex to the next. Nothing is written but the
+//! unnormalized coordinates, which a second pass scales by `1 / W`.
+//!
+//! Every lane performs exactly the operations of [`Ring::evaluate`], in the same order
+//! (including the four partial sums of `W`), so the rows are equal bit for bit to one-point
+//! evaluations. A lane that needs anything else (a point on or next to the boundary, weights out
+//! of range, a non-finite point) is reported to the caller, who evaluates that point alone.
+
+use super::{PlanarWeight, Ring};
+use crate::error::EvalError;
+use crate::{Point, Real};
+use std::ops::{Add, Div, Mul, Sub};
+
+/// Points per block.
+pub(crate) const LANES: usize = 4;
+
+/// One value per lane; the element-wise operations below compile to SIMD instructions.
+#[derive(Clone, Copy)]
+struct Lanes<T>([T; LANES]);
+
+impl<T: Real> Lanes<T> {
+    #[inline(always)]
+    fn splat(x: T) -> Self {
+        Self([x; LANES])
+    }
+
+    #[inline(always)]
+    fn map(self, f: impl Fn(T) -> T) -> Self {
+        Self(self.0.map(f))
+    }
+
+    #[inline(always)]
+    fn zip(self, other: Self, f: impl Fn(T, T) -> T) -> Self {
+        Self(std::array::from_fn(|i| f(self.0[i], other.0[i])))
+    }
+
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        self.map(|x| x.sqrt())
+    }
+
+    #[inline(always)]
+    fn abs(self) -> Self {
+        self.map(|x| x.abs())
+    }
+
+    /// Per lane: the larger of the two (the first where they are unordered).
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        self.zip(other, |a, b| if a > b { a } else { b })
+    }
+
+    /// Per lane: `if c >= 0 { a } else { b }`.
+    #[inline(always)]
+    fn select_nonnegative(c: Self, a: Self, b: Self) -> Self {
+        Self(std::array::from_fn(|i| {
+            if c.0[i] >= T::zero() {
+                a.0[i]
+            } else {
+                b.0[i]
+            }
+        }))
+    }
+}
+
+macro_rules! lanewise {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl<T: Real> $trait for Lanes<T> {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, other: Self) -> Self {
+                self.zip(other, |a, b| a $op b)
+            }
+        }
+    };
+}
+lanewise!(Add, add, +);
+lanewise!(Sub, sub, -);
+lanewise!(Mul, mul, *);
+lanewise!(Div, div, /);
+
+/// `X - P` and `|X - P|` for the lanes' points and one vertex.
+#[derive(Clone, Copy)]
+struct Offset<T> {
+    x: Lanes<T>,
+    y: Lanes<T>,
+    r: Lanes<T>,
+}
+
+impl<T: Real> Ring<T> {
+    /// The coordinates of the first `LANES * floor(points.len() / LANES)` points into the rows of
+    /// `out` (`n` values each, `n` the vertex count), four at a time; `single(i, row)` evaluates
+    /// point `i` alone where the block kernel cannot. Returns how many points were done.
+    ///
+    /// The kernel runs with the widest SIMD instructions the CPU has (AVX2 where available,
+    /// detected at run time).
+    pub(crate) fn evaluate_rows<const N: usize>(
+        &self,
+        points: &[Point<T, N>],
+        out: &mut [T],
+        single: impl FnMut(usize, &mut [T]) -> Result<(), EvalError>,
+    ) -> Result<usize, EvalError> {
+        pulp::Arch::new().dispatch(Rows {
+            ring: self,
+            points,
+            out,
+            single,
+        })
+    }
+
+    /// The coordinates of the points `(x[i], y[i])` into `rows[i]` (each of length `n`).
+    ///
+    /// Returns a bit mask of the lanes the caller must evaluate one by one (their rows are left
+    /// unspecified): points on or next to a segment, points whose weights leave the safe range,
+    /// and non-finite points.
+    #[inline(always)]
+    fn evaluate_block(&self, x: [T; LANES], y: [T; LANES], rows: [&mut [T]; LANES]) -> u32 {
+        match (self.weight, self.squared) {
+            (PlanarWeight::Unit, false) => self.block::<false, 0>(x, y, rows),
+            (PlanarWeight::Unit, true) => self.block::<true, 0>(x, y, rows),
+            (PlanarWeight::Distance, false) => self.block::<false, 1>(x, y, rows),
+            (PlanarWeight::Distance, true) => self.block::<true, 1>(x, y, rows),
+            (PlanarWeight::DistanceSquared, false) => self.block::<false, 2>(x, y, rows),
+            (PlanarWeight::DistanceSquared, true) => self.block::<true, 2>(x, y, rows),
+        }
+    }
+
+    /// [`Ring::evaluate_block`] for beta = 2 (`SQUARED`) or 1 and `c = r^POWER`.
+    #[inline(always)]
+    fn block<const SQUARED: bool, const POWER: u8>(
+        &self,
+        x: [T; LANES],
+        y: [T; LANES],
+        mut rows: [&mut [T]; LANES],
+    ) -> u32 {
+        let n = self.px.len();
+        let xs = Lanes(x).map(|v| v * self.inv_scale);
+        let ys = Lanes(y).map(|v| v * self.inv_scale);
+        let mut redo = 0u32;
+        for (i, row) in rows.iter().enumerate() {
+            if !xs.0[i].is_finite() || !ys.0[i].is_finite() || row.len() != n {
+                redo |= 1 << i;
+            }
+        }
+        if redo == (1 << LANES) - 1 || n < 3 {
+            return redo;
+        }
+        let ctx = Block {
+            xs,
+            ys,
+            px: &self.px[..n],
+            py: &self.py[..n],
+            ex: &self.ex[..n],
+            ey: &self.ey[..n],
+            len: &self.len[..n],
+            hm: &self.half_ms[..n],
+            gx: &self.gx[..n],
+            gy: &self.gy[..n],
+            vw: &self.volume_weight[..n],
+            two: Lanes::splat(T::one() + T::one()),
+        };
+        let mut sums = Sums::new(n);
+
+        // Corner 0 (segments n - 1 and 0) and corner 1.
+        let first = ctx.offset(0);
+        let last = ctx.offset(n - 1);
+        let second = ctx.offset(1);
+        let seg_last = ctx.segment(n - 1, last, first);
+        let seg_0 = ctx.segment(0, first, second);
+        let (to_prev_0, to_next_0, to_self_0, term) =
+            ctx.corner::<SQUARED, POWER>(0, seg_last, seg_0, last, first.r);
+        sums.add(0, term, seg_last.0.max(seg_0.0));
+        let third = if n > 3 { ctx.offset(2) } else { last };
+        let seg_1 = ctx.segment(1, second, third);
+        let (to_prev_1, to_next_1, to_self_1, term) =
+            ctx.corner::<SQUARED, POWER>(1, seg_0, seg_1, first, second.r);
+        sums.add(1, term, seg_1.0);
+
+        // Corners 2 ..= n - 1: corner k completes the coordinate of vertex k - 1, which also
+        // takes contributions from corners k - 2 and k - 1.
+        let mut carry = Carry {
+            behind: second,
+            here: third,
+            seg_prev: seg_1,
+            to_next_2back: to_next_0,
+            to_next_1back: to_next_1,
+            to_self_1back: to_self_1,
+        };
+        for k in 2..n - 1 {
+            ctx.step::<SQUARED, POWER>(k, &mut carry, ctx.offset(k + 1), &mut sums, &mut rows);
+        }
+        ctx.step::<SQUARED, POWER>(n - 1, &mut carry, first, &mut sums, &mut rows);
+        // Vertex n - 1 (corners n - 2, n - 1, 0) and vertex 0 (corners n - 1, 0, 1).
+        let s = carry;
+        store(
+            &mut rows,
+            n - 1,
+            to_prev_0 + s.to_next_2back + s.to_self_1back,
+        );
+        store(&mut rows, 0, to_prev_1 + s.to_next_1back + to_self_0);
+
+        let Sums {
+            part,
+            tail,
+            largest,
+            full,
+        } = sums;
+        let mut total = (part[0] + part[1]) + (part[2] + part[3]);
+        for t in &tail[..n - full] {
+            total = total + *t;
+        }
+        // Ring::evaluate snaps to a segment where den <= tau num, so where 1 / d is at least
+        // about 1 / tau: a lane whose largest 1 / d reaches 1 / (2 tau) is evaluated alone (a
+        // superset, whatever the rounding). A NaN 1 / d (lost by `max`) makes W NaN.
+        let near = T::one() / (self.on_facet + self.on_facet);
+        for (i, row) in rows.iter_mut().enumerate() {
+            let total = total.0[i];
+            if largest.0[i] >= near || !total.is_finite() || total <= self.tiny {
+                redo |= 1 << i;
+                continue;
+            }
+            let inv = T::one() / total;
+            let mut ok = true;
+            for o in row.iter_mut() {
+                *o *= inv;
+                ok &= o.is_finite();
+            }
+            if !ok {
+                redo |= 1 << i;
+            }
+        }
+        redo
+    }
+}
+
+/// Writes one vertex's coordinate for every lane.
+#[inline(always)]
+fn store<T: Real>(rows: &mut [&mut [T]; LANES], v: usize, value: Lanes<T>) {
+    for (row, value) in rows.iter_mut().zip(value.0) {
+        row[v] = value;
+    }
+}
+
+/// `W` as [`Ring::evaluate`] sums it: four partial sums over the first `full` corners (in a
+/// rotating array, so `part[0]` is always the one for the current corner), then the rest one by
+/// one; and the largest `1 / d` seen.
+struct Sums<T> {
+    part: [Lanes<T>; 4],
+    tail: [Lanes<T>; 3],
+    largest: Lanes<T>,
+    full: usize,
+}
+
+impl<T: Real> Sums<T> {
+    #[inline(always)]
+    fn new(n: usize) -> Self {
+        Self {
+            part: [Lanes::splat(T::zero()); 4],
+            tail: [Lanes::splat(T::zero()); 3],
+            largest: Lanes::splat(T::zero()),
+            full: n - n % 4,
+        }
+    }
+
+    /// Corner `k`'s term of `W`, and `1 / d` of a segment.
+    #[inline(always)]
+    fn add(&mut self, k: usize, term: Lanes<T>, inv_d: Lanes<T>) {
+        let p = &mut self.part;
+        if k < self.full {
+            *p = [p[1], p[2], p[3], p[0] + term];
+        } else {
+            self.tail[k - self.full] = term;
+        }
+        self.largest = self.largest.max(inv_d);
+    }
+}
+
+/// What the block kernel carries from one corner to the next.
+#[derive(Clone, Copy)]
+struct Carry<T> {
+    /// `X - P_{k-1}` and `X - P_k`.
+    behind: Offset<T>,
+    here: Offset<T>,
+    /// Segment `k - 1`: `(1 / d, A2)`.
+    seg_prev: (Lanes<T>, Lanes<T>),
+    /// Corner `k - 2`'s contribution to `P_{k-1}`, corner `k - 1`'s to `P_k` and to
+    /// `P_{k-1}`.
+    to_next_2back: Lanes<T>,
+    to_next_1back: Lanes<T>,
+    to_self_1back: Lanes<T>,
+}
+
+/// [`Ring::evaluate_rows`] as an operation for `pulp`'s run-time dispatch.
+struct Rows<'a, T, const N: usize, F> {
+    ring: &'a Ring<T>,
+    points: &'a [Point<T, N>],
+    out: &'a mut [T],
+    single: F,
+}
+
+impl<T: Real, const N: usize, F> pulp::WithSimd for Rows<'_, T, N, F>
+where
+    F: FnMut(usize, &mut [T]) -> Result<(), EvalError>,
+{
+    type Output = Result<usize, EvalError>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        let Rows {
+            ring,
+            points,
+            out,
+            mut single,
+        } = self;
+        let n = ring.px.len();
+        let mut done = 0;
+        if N < 2 || n == 0 {
+            return Ok(0);
+        }
+        for (pts, rows) in points
+            .chunks_exact(LANES)
+            .zip(out.chunks_exact_mut(LANES * n))
+        {
+            let mut split = rows.chunks_exact_mut(n);
+            let block_rows = std::array::from_fn(|_| split.next().unwrap_or_default());
+            let x = std::array::from_fn(|i| pts[i][0]);
+            let y = std::array::from_fn(|i| pts[i][1]);
+            let redo = ring.evaluate_block(x, y, block_rows);
+            if redo != 0 {
+                for (i, row) in rows.chunks_exact_mut(n).enumerate() {
+                    if redo & (1 << i) != 0 {
+                        single(done + i, row)?;
+                    }
+                }
+            }
+            done += LANES;
+        }
+        Ok(done)
+    }
+}
+
+/// What the block kernel reads: the lanes' points and the ring's per-vertex data.
+struct Block<'a, T> {
+    xs: Lanes<T>,
+    ys: Lanes<T>,
+    px: &'a [T],
+    py: &'a [T],
+    ex: &'a [T],
+    ey: &'a [T],
+    len: &'a [T],
+    hm: &'a [T],
+    gx: &'a [T],
+    gy: &'a [T],
+    vw: &'a [T],
+    two: Lanes<T>,
+}
+
+impl<T: Real> Block<'_, T> {
+    /// Corner `k` (`2 <= k < n`), with `X - P_{k+1}` in `ahead`: accumulates its terms, writes
+    /// the coordinate of vertex `k - 1` and moves `carry` on by one vertex.
+    #[inline(always)]
+    fn step<const SQUARED: bool, const POWER: u8>(
+        &self,
+        k: usize,
+        carry: &mut Carry<T>,
+        ahead: Offset<T>,
+        sums: &mut Sums<T>,
+        rows: &mut [&mut [T]; LANES],
+    ) {
+        let s = *carry;
+        let seg = self.segment(k, s.here, ahead);
+        let (to_prev, to_next, to_self, term) =
+            self.corner::<SQUARED, POWER>(k, s.seg_prev, seg, s.behind, s.here.r);
+        sums.add(k, term, seg.0);
+        store(rows, k - 1, to_prev + s.to_next_2back + s.to_self_1back);
+        *carry = Carry {
+            behind: s.here,
+            here: ahead,
+            seg_prev: seg,
+            to_next_2back: s.to_next_1back,
+            to_next_1back: to_next,
+            to_self_1back: to_self,
+        };
+    }
+
+    /// `X - P_k` and its length.
+    #[inline(always)]
+    fn offset(&self, k: usize) -> Offset<T> {
+        let dx = self.xs - Lanes::splat(self.px[k]);
+        let dy = self.ys - Lanes::splat(self.py[k]);
+        Offset {
+            x: dx,
+            y: dy,
+            r: (dx * dx + dy * dy).sqrt(),
+        }
+    }
+
+    /// Segment `k` from `s = X - P_k` to `t = X - P_{k+1}`: `(1 / d, A2)`.
+    #[inline(always)]
+    fn segment(&self, k: usize, s: Offset<T>, t: Offset<T>) -> (Lanes<T>, Lanes<T>) {
+        let (ex, ey) = (Lanes::splat(self.ex[k]), Lanes::splat(self.ey[k]));
+        let a2 = s.y * ex - s.x * ey;
+        let dot = s.x * t.x + s.y * t.y;
+        let p = s.r * t.r + dot.abs();
+        let sum = s.r + t.r + Lanes::splat(self.len[k]);
+        let num = Lanes::select_nonnegative(dot, sum, sum * p);
+        let den = Lanes::select_nonnegative(dot, self.two * p, self.two * a2 * a2);
+        (num / den, a2)
+    }
+
+    /// Corner `k` with segments `k - 1` and `k`, `a = X - P_{k-1}` and `r = |X - P_k|`: the
+    /// contributions of its weight to `P_{k-1}`, `P_{k+1}`, `P_k` and `W`.
+    #[inline(always)]
+    fn corner<const SQUARED: bool, const POWER: u8>(
+        &self,
+        k: usize,
+        (d_prev, a_prev): (Lanes<T>, Lanes<T>),
+        (d_next, a_next): (Lanes<T>, Lanes<T>),
+        a: Offset<T>,
+        r: Lanes<T>,
+    ) -> (Lanes<T>, Lanes<T>, Lanes<T>, Lanes<T>) {
+        let mut w = d_prev * d_next;
+        if SQUARED {
+            w = w * w;
+        }
+        match POWER {
+            0 => {}
+            1 => w = w * r,
+            _ => w = w * (r * r),
+        }
+        let wh = w * Lanes::splat(self.hm[k]);
+        let to_self = w * (a.x * Lanes::splat(self.gy[k]) - a.y * Lanes::splat(self.gx[k]));
+        (
+            wh * a_next,
+            wh * a_prev,
+            to_self,
+            w * Lanes::splat(self.vw[k]),
+        )
+    }
+}
