@@ -1,6 +1,7 @@
 //! The interface shared by every coordinate construction of the crate.
 
 use crate::error::EvalError;
+use crate::planar::LANES;
 use crate::{Point, Real};
 
 /// Reusable scratch memory for evaluations.
@@ -11,6 +12,8 @@ use crate::{Point, Real};
 pub struct Workspace<T: Real, const N: usize> {
     points: Vec<Point<T, N>>,
     scalars: Vec<T>,
+    /// Scratch of the kernels that evaluate several points at a time.
+    pub(crate) lanes: Vec<[T; LANES]>,
 }
 
 impl<T: Real, const N: usize> Workspace<T, N> {
@@ -19,6 +22,7 @@ impl<T: Real, const N: usize> Workspace<T, N> {
         Self {
             points: Vec::new(),
             scalars: Vec::new(),
+            lanes: Vec::new(),
         }
     }
 

@@ -779,9 +779,14 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
         }
         let mut done = 0;
         if let Some(ring) = &self.ring {
-            done = ring.evaluate_rows(points, out, |i, row| {
+            // The block kernel's scratch leaves the workspace while the single-point
+            // evaluations use the rest of it.
+            let mut scratch = std::mem::take(&mut workspace.lanes);
+            let result = ring.evaluate_rows(points, out, &mut scratch, |i, row| {
                 self.evaluate(&points[i], workspace, row)
-            })?;
+            });
+            workspace.lanes = scratch;
+            done = result?;
         }
         for (x, row) in points[done..]
             .iter()

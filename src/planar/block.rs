@@ -50,6 +50,14 @@ impl<T: Real> Lanes<T> {
         self.map(|x| x.abs())
     }
 
+    /// Per lane: zero for a finite value, NaN for an infinite or NaN one (`x - x`), so a sum of
+    /// these is zero exactly when every term was finite.
+    #[allow(clippy::eq_op)]
+    #[inline(always)]
+    fn nan_unless_finite(self) -> Self {
+        self.map(|x| x - x)
+    }
+
     /// Per lane: the larger of the two (the first where they are unordered).
     #[inline(always)]
     fn max(self, other: Self) -> Self {
@@ -104,12 +112,15 @@ impl<T: Real> Ring<T> {
         &self,
         points: &[Point<T, N>],
         out: &mut [T],
+        scratch: &mut Vec<[T; LANES]>,
         single: impl FnMut(usize, &mut [T]) -> Result<(), EvalError>,
     ) -> Result<usize, EvalError> {
+        scratch.resize(self.px.len(), [T::zero(); LANES]);
         pulp::Arch::new().dispatch(Rows {
             ring: self,
             points,
             out,
+            scratch,
             single,
         })
     }
@@ -120,14 +131,20 @@ impl<T: Real> Ring<T> {
     /// unspecified): points on or next to a segment, points whose weights leave the safe range,
     /// and non-finite points.
     #[inline(always)]
-    fn evaluate_block(&self, x: [T; LANES], y: [T; LANES], rows: [&mut [T]; LANES]) -> u32 {
+    fn evaluate_block(
+        &self,
+        x: [T; LANES],
+        y: [T; LANES],
+        rows: [&mut [T]; LANES],
+        scratch: &mut [[T; LANES]],
+    ) -> u32 {
         match (self.weight, self.squared) {
-            (PlanarWeight::Unit, false) => self.block::<false, 0>(x, y, rows),
-            (PlanarWeight::Unit, true) => self.block::<true, 0>(x, y, rows),
-            (PlanarWeight::Distance, false) => self.block::<false, 1>(x, y, rows),
-            (PlanarWeight::Distance, true) => self.block::<true, 1>(x, y, rows),
-            (PlanarWeight::DistanceSquared, false) => self.block::<false, 2>(x, y, rows),
-            (PlanarWeight::DistanceSquared, true) => self.block::<true, 2>(x, y, rows),
+            (PlanarWeight::Unit, false) => self.block::<false, 0>(x, y, rows, scratch),
+            (PlanarWeight::Unit, true) => self.block::<true, 0>(x, y, rows, scratch),
+            (PlanarWeight::Distance, false) => self.block::<false, 1>(x, y, rows, scratch),
+            (PlanarWeight::Distance, true) => self.block::<true, 1>(x, y, rows, scratch),
+            (PlanarWeight::DistanceSquared, false) => self.block::<false, 2>(x, y, rows, scratch),
+            (PlanarWeight::DistanceSquared, true) => self.block::<true, 2>(x, y, rows, scratch),
         }
     }
 
@@ -138,6 +155,7 @@ impl<T: Real> Ring<T> {
         x: [T; LANES],
         y: [T; LANES],
         mut rows: [&mut [T]; LANES],
+        scratch: &mut [[T; LANES]],
     ) -> u32 {
         let n = self.px.len();
         let xs = Lanes(x).map(|v| v * self.inv_scale);
@@ -148,21 +166,13 @@ impl<T: Real> Ring<T> {
                 redo |= 1 << i;
             }
         }
-        if redo == (1 << LANES) - 1 || n < 3 {
+        if redo == (1 << LANES) - 1 || n < 3 || scratch.len() != n {
             return redo;
         }
         let ctx = Block {
             xs,
             ys,
-            px: &self.px[..n],
-            py: &self.py[..n],
-            ex: &self.ex[..n],
-            ey: &self.ey[..n],
-            len: &self.len[..n],
-            hm: &self.half_ms[..n],
-            gx: &self.gx[..n],
-            gy: &self.gy[..n],
-            vw: &self.volume_weight[..n],
+            vertices: &self.block_vertices[..n],
             two: Lanes::splat(T::one() + T::one()),
         };
         let mut sums = Sums::new(n);
@@ -193,45 +203,49 @@ impl<T: Real> Ring<T> {
             to_self_1back: to_self_1,
         };
         for k in 2..n - 1 {
-            ctx.step::<SQUARED, POWER>(k, &mut carry, ctx.offset(k + 1), &mut sums, &mut rows);
+            ctx.step::<SQUARED, POWER>(k, &mut carry, ctx.offset(k + 1), &mut sums, scratch);
         }
-        ctx.step::<SQUARED, POWER>(n - 1, &mut carry, first, &mut sums, &mut rows);
+        ctx.step::<SQUARED, POWER>(n - 1, &mut carry, first, &mut sums, scratch);
         // Vertex n - 1 (corners n - 2, n - 1, 0) and vertex 0 (corners n - 1, 0, 1).
         let s = carry;
-        store(
-            &mut rows,
-            n - 1,
-            to_prev_0 + s.to_next_2back + s.to_self_1back,
-        );
-        store(&mut rows, 0, to_prev_1 + s.to_next_1back + to_self_0);
+        scratch[n - 1] = (to_prev_0 + s.to_next_2back + s.to_self_1back).0;
+        scratch[0] = (to_prev_1 + s.to_next_1back + to_self_0).0;
 
-        let Sums {
-            part,
-            tail,
-            largest,
-            full,
-        } = sums;
-        let mut total = (part[0] + part[1]) + (part[2] + part[3]);
-        for t in &tail[..n - full] {
-            total = total + *t;
-        }
+        let (total, largest) = (sums.total(), sums.largest);
         // Ring::evaluate snaps to a segment where den <= tau num, so where 1 / d is at least
         // about 1 / tau: a lane whose largest 1 / d reaches 1 / (2 tau) is evaluated alone (a
         // superset, whatever the rounding). A NaN 1 / d (lost by `max`) makes W NaN.
         let near = T::one() / (self.on_facet + self.on_facet);
-        for (i, row) in rows.iter_mut().enumerate() {
+        let mut inv = Lanes::splat(T::zero());
+        for i in 0..LANES {
             let total = total.0[i];
             if largest.0[i] >= near || !total.is_finite() || total <= self.tiny {
                 redo |= 1 << i;
-                continue;
+            } else {
+                inv.0[i] = T::one() / total;
             }
-            let inv = T::one() / total;
-            let mut ok = true;
-            for o in row.iter_mut() {
-                *o *= inv;
-                ok &= o.is_finite();
+        }
+        // The rows, one after the other (a single stream of stores: interleaving the four
+        // rows' stores stalls on some sizes): lane i of the scratch times 1 / W, LANES vertices
+        // at a time. `finite` sums zero exactly when every coordinate is finite.
+        let whole = n - n % LANES;
+        for (i, row) in rows.iter_mut().enumerate() {
+            let inv_i = Lanes::splat(inv.0[i]);
+            let mut finite = Lanes::splat(T::zero());
+            let (body, rest) = row.split_at_mut(whole);
+            for (out, from) in body
+                .chunks_exact_mut(LANES)
+                .zip(scratch.chunks_exact(LANES))
+            {
+                let s = Lanes(std::array::from_fn(|j| from[j][i])) * inv_i;
+                finite = finite + s.nan_unless_finite();
+                out.copy_from_slice(&s.0);
             }
-            if !ok {
+            for (j, (out, from)) in rest.iter_mut().zip(&scratch[whole..]).enumerate() {
+                *out = from[i] * inv_i.0[j];
+                finite.0[j] += Lanes::splat(*out).nan_unless_finite().0[j];
+            }
+            if finite.0.iter().any(|f| *f != T::zero()) {
                 redo |= 1 << i;
             }
         }
@@ -239,22 +253,16 @@ impl<T: Real> Ring<T> {
     }
 }
 
-/// Writes one vertex's coordinate for every lane.
-#[inline(always)]
-fn store<T: Real>(rows: &mut [&mut [T]; LANES], v: usize, value: Lanes<T>) {
-    for (row, value) in rows.iter_mut().zip(value.0) {
-        row[v] = value;
-    }
-}
-
 /// `W` as [`Ring::evaluate`] sums it: four partial sums over the first `full` corners (in a
-/// rotating array, so `part[0]` is always the one for the current corner), then the rest one by
-/// one; and the largest `1 / d` seen.
+/// rotating array, so `part[0]` is always the one for the current corner), combined pairwise,
+/// then the remaining corners one by one; and the largest `1 / d` seen. (Only fixed indices, so
+/// all of it stays in registers.)
 struct Sums<T> {
     part: [Lanes<T>; 4],
-    tail: [Lanes<T>; 3],
+    total: Lanes<T>,
     largest: Lanes<T>,
     full: usize,
+    n: usize,
 }
 
 impl<T: Real> Sums<T> {
@@ -262,22 +270,37 @@ impl<T: Real> Sums<T> {
     fn new(n: usize) -> Self {
         Self {
             part: [Lanes::splat(T::zero()); 4],
-            tail: [Lanes::splat(T::zero()); 3],
+            total: Lanes::splat(T::zero()),
             largest: Lanes::splat(T::zero()),
             full: n - n % 4,
+            n,
         }
     }
 
-    /// Corner `k`'s term of `W`, and `1 / d` of a segment.
+    /// Corner `k`'s term of `W` (corners in order), and `1 / d` of a segment.
     #[inline(always)]
     fn add(&mut self, k: usize, term: Lanes<T>, inv_d: Lanes<T>) {
         let p = &mut self.part;
         if k < self.full {
             *p = [p[1], p[2], p[3], p[0] + term];
         } else {
-            self.tail[k - self.full] = term;
+            if k == self.full {
+                self.total = (p[0] + p[1]) + (p[2] + p[3]);
+            }
+            self.total = self.total + term;
         }
         self.largest = self.largest.max(inv_d);
+    }
+
+    /// `W`, once every corner is in.
+    #[inline(always)]
+    fn total(&self) -> Lanes<T> {
+        let p = &self.part;
+        if self.full == self.n {
+            (p[0] + p[1]) + (p[2] + p[3])
+        } else {
+            self.total
+        }
     }
 }
 
@@ -301,6 +324,8 @@ struct Rows<'a, T, const N: usize, F> {
     ring: &'a Ring<T>,
     points: &'a [Point<T, N>],
     out: &'a mut [T],
+    /// The unnormalized coordinates of a block, vertex by vertex.
+    scratch: &'a mut [[T; LANES]],
     single: F,
 }
 
@@ -316,6 +341,7 @@ where
             ring,
             points,
             out,
+            scratch,
             mut single,
         } = self;
         let n = ring.px.len();
@@ -331,7 +357,7 @@ where
             let block_rows = std::array::from_fn(|_| split.next().unwrap_or_default());
             let x = std::array::from_fn(|i| pts[i][0]);
             let y = std::array::from_fn(|i| pts[i][1]);
-            let redo = ring.evaluate_block(x, y, block_rows);
+            let redo = ring.evaluate_block(x, y, block_rows, scratch);
             if redo != 0 {
                 for (i, row) in rows.chunks_exact_mut(n).enumerate() {
                     if redo & (1 << i) != 0 {
@@ -345,19 +371,30 @@ where
     }
 }
 
+/// Everything the block kernel reads about vertex `k`, its segment `k` and its corner `k`, side
+/// by side (one or two cache lines per vertex, and loads that do not march in step with the
+/// stores into the rows, which in separate arrays can alias them modulo 4 KiB and stall).
+#[derive(Clone, Debug)]
+pub(crate) struct BlockVertex<T> {
+    /// `P_k`.
+    pub px: T,
+    pub py: T,
+    /// Segment `k`: `P_{k+1} - P_k` and its length.
+    pub ex: T,
+    pub ey: T,
+    pub len: T,
+    /// Corner `k`: `m sin(phi) / 2`, `m sin(phi) (P_{k+1} - P_{k-1}) / 2`, `m sin(phi) Vol(S)`.
+    pub hm: T,
+    pub gx: T,
+    pub gy: T,
+    pub vw: T,
+}
+
 /// What the block kernel reads: the lanes' points and the ring's per-vertex data.
 struct Block<'a, T> {
     xs: Lanes<T>,
     ys: Lanes<T>,
-    px: &'a [T],
-    py: &'a [T],
-    ex: &'a [T],
-    ey: &'a [T],
-    len: &'a [T],
-    hm: &'a [T],
-    gx: &'a [T],
-    gy: &'a [T],
-    vw: &'a [T],
+    vertices: &'a [BlockVertex<T>],
     two: Lanes<T>,
 }
 
@@ -371,14 +408,14 @@ impl<T: Real> Block<'_, T> {
         carry: &mut Carry<T>,
         ahead: Offset<T>,
         sums: &mut Sums<T>,
-        rows: &mut [&mut [T]; LANES],
+        scratch: &mut [[T; LANES]],
     ) {
         let s = *carry;
         let seg = self.segment(k, s.here, ahead);
         let (to_prev, to_next, to_self, term) =
             self.corner::<SQUARED, POWER>(k, s.seg_prev, seg, s.behind, s.here.r);
         sums.add(k, term, seg.0);
-        store(rows, k - 1, to_prev + s.to_next_2back + s.to_self_1back);
+        scratch[k - 1] = (to_prev + s.to_next_2back + s.to_self_1back).0;
         *carry = Carry {
             behind: s.here,
             here: ahead,
@@ -392,8 +429,8 @@ impl<T: Real> Block<'_, T> {
     /// `X - P_k` and its length.
     #[inline(always)]
     fn offset(&self, k: usize) -> Offset<T> {
-        let dx = self.xs - Lanes::splat(self.px[k]);
-        let dy = self.ys - Lanes::splat(self.py[k]);
+        let dx = self.xs - Lanes::splat(self.vertices[k].px);
+        let dy = self.ys - Lanes::splat(self.vertices[k].py);
         Offset {
             x: dx,
             y: dy,
@@ -404,11 +441,14 @@ impl<T: Real> Block<'_, T> {
     /// Segment `k` from `s = X - P_k` to `t = X - P_{k+1}`: `(1 / d, A2)`.
     #[inline(always)]
     fn segment(&self, k: usize, s: Offset<T>, t: Offset<T>) -> (Lanes<T>, Lanes<T>) {
-        let (ex, ey) = (Lanes::splat(self.ex[k]), Lanes::splat(self.ey[k]));
+        let (ex, ey) = (
+            Lanes::splat(self.vertices[k].ex),
+            Lanes::splat(self.vertices[k].ey),
+        );
         let a2 = s.y * ex - s.x * ey;
         let dot = s.x * t.x + s.y * t.y;
         let p = s.r * t.r + dot.abs();
-        let sum = s.r + t.r + Lanes::splat(self.len[k]);
+        let sum = s.r + t.r + Lanes::splat(self.vertices[k].len);
         let num = Lanes::select_nonnegative(dot, sum, sum * p);
         let den = Lanes::select_nonnegative(dot, self.two * p, self.two * a2 * a2);
         (num / den, a2)
@@ -434,13 +474,14 @@ impl<T: Real> Block<'_, T> {
             1 => w = w * r,
             _ => w = w * (r * r),
         }
-        let wh = w * Lanes::splat(self.hm[k]);
-        let to_self = w * (a.x * Lanes::splat(self.gy[k]) - a.y * Lanes::splat(self.gx[k]));
+        let wh = w * Lanes::splat(self.vertices[k].hm);
+        let to_self =
+            w * (a.x * Lanes::splat(self.vertices[k].gy) - a.y * Lanes::splat(self.vertices[k].gx));
         (
             wh * a_next,
             wh * a_prev,
             to_self,
-            w * Lanes::splat(self.vw[k]),
+            w * Lanes::splat(self.vertices[k].vw),
         )
     }
 }

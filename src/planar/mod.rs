@@ -16,6 +16,8 @@
 use crate::{Point, Real};
 
 mod block;
+use block::BlockVertex;
+pub(crate) use block::LANES;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum PlanarWeight {
@@ -272,6 +274,8 @@ pub(crate) struct Ring<T> {
     gx: Vec<T>,
     gy: Vec<T>,
     volume_weight: Vec<T>,
+    /// The same data vertex by vertex, for the block kernel.
+    block_vertices: Vec<BlockVertex<T>>,
     weight: PlanarWeight,
     squared: bool,
     on_facet: T,
@@ -297,12 +301,12 @@ impl<T: Real> Ring<T> {
         let ex: Vec<T> = (0..n).map(|k| px[next(k)] - px[k]).collect();
         let ey: Vec<T> = (0..n).map(|k| py[next(k)] - py[k]).collect();
         let len2: Vec<T> = (0..n).map(|k| ex[k] * ex[k] + ey[k] * ey[k]).collect();
-        let len = len2.iter().map(|l| l.sqrt()).collect();
+        let len: Vec<T> = len2.iter().map(|l| l.sqrt()).collect();
         let half_ms: Vec<T> = m_sin.iter().map(|m| *m * half).collect();
-        let gx = (0..n)
+        let gx: Vec<T> = (0..n)
             .map(|k| half_ms[k] * (px[next(k)] - px[prev(k)]))
             .collect();
-        let gy = (0..n)
+        let gy: Vec<T> = (0..n)
             .map(|k| half_ms[k] * (py[next(k)] - py[prev(k)]))
             .collect();
         let volume_weight = (0..n)
@@ -310,6 +314,19 @@ impl<T: Real> Ring<T> {
                 let (a, b) = (prev(k), next(k));
                 let area = (px[k] - px[a]) * (py[b] - py[a]) - (py[k] - py[a]) * (px[b] - px[a]);
                 half_ms[k] * area
+            })
+            .collect::<Vec<T>>();
+        let block_vertices = (0..n)
+            .map(|k| BlockVertex {
+                px: px[k],
+                py: py[k],
+                ex: ex[k],
+                ey: ey[k],
+                len: len[k],
+                hm: half_ms[k],
+                gx: gx[k],
+                gy: gy[k],
+                vw: volume_weight[k],
             })
             .collect();
         Self {
@@ -324,6 +341,7 @@ impl<T: Real> Ring<T> {
             gx,
             gy,
             volume_weight,
+            block_vertices,
             weight,
             squared,
             on_facet,
