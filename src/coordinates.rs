@@ -1,7 +1,7 @@
 //! The interface shared by every coordinate construction of the crate.
 
 use crate::error::EvalError;
-use crate::planar::LANES;
+use crate::lanes::LANES;
 use crate::{Point, Real};
 
 /// Reusable scratch memory for evaluations.

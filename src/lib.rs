@@ -43,6 +43,7 @@ mod coordinates;
 mod deform;
 mod error;
 mod family;
+mod lanes;
 mod planar;
 mod shape;
 pub mod shapes;

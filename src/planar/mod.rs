@@ -17,7 +17,6 @@ use crate::{Point, Real};
 
 mod block;
 use block::BlockVertex;
-pub(crate) use block::LANES;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum PlanarWeight {

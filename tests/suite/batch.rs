@@ -131,3 +131,151 @@ fn block_kernel_in_f32_and_with_failing_points() {
     ));
     assert_eq!(&out[..60], &rows[..60]);
 }
+
+/// Points around an N-D shape: random ones, the vertices, points on and just off facets (at
+/// heights down to 1e-300), and far points up to the edge of the fast range.
+fn probing_points_nd<const N: usize>(
+    v: &[Point<f64, N>],
+    f: &[[usize; N]],
+    rng: &mut Rng,
+) -> Vec<Point<f64, N>> {
+    let mut pts: Vec<Point<f64, N>> = (0..97).map(|_| rng.point::<N>(1.6)).collect();
+    pts.extend(v.iter().copied());
+    for facet in f.iter().step_by(3) {
+        let centre = facet.iter().map(|&i| v[i]).sum::<Point<f64, N>>() / N as f64;
+        let off = rng.unit::<N>();
+        pts.push(centre);
+        for h in [1e-300, 1e-17, 1e-9, 1e-3] {
+            pts.push(centre + off * h);
+        }
+    }
+    for s in [1e3, 1e8, 1e15, 1e40, 1e150, 1e300] {
+        pts.push(rng.unit::<N>() * s);
+    }
+    for i in (1..pts.len()).rev() {
+        pts.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
+    }
+    pts
+}
+
+fn assert_rows_equal_single<const N: usize>(
+    c: &YanSchaefer<f64, N>,
+    pts: &[Point<f64, N>],
+    what: &str,
+) {
+    let n = c.vertex_count();
+    let mut rows = vec![0.0; pts.len() * n];
+    let batch = evaluate_batch(c, pts, &mut rows);
+    let mut ws = Workspace::new();
+    let mut row = vec![0.0; n];
+    for (i, x) in pts.iter().enumerate() {
+        match c.evaluate(x, &mut ws, &mut row) {
+            Ok(()) => {
+                let got = &rows[i * n..(i + 1) * n];
+                assert!(
+                    got.iter()
+                        .zip(&row)
+                        .all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "{what}, x = {x:?}:\n{got:?}\n{row:?}"
+                );
+            }
+            Err(e) => {
+                // The batch stops at the first failing point, with its error.
+                assert_eq!(batch, Err(e), "{what}, x = {x:?}");
+                return;
+            }
+        }
+    }
+    assert_eq!(batch, Ok(()), "{what}");
+}
+
+#[test]
+fn generic_block_kernel_rows_equal_single_points_bit_for_bit() {
+    let mut rng = Rng(11);
+    let weightings = |rng_seed: u64| {
+        vec![
+            ("c = 1", Weighting::Unit),
+            ("c = r", Weighting::RidgeDistance { alpha: 1.0 }),
+            ("c = r^2", Weighting::RidgeDistance { alpha: 2.0 }),
+            ("c = r^-0.5", Weighting::RidgeDistance { alpha: -0.5 }),
+            (
+                "custom c",
+                Weighting::custom(move |p, _x: &Point<f64, 3>| {
+                    1.0 + ((p as u64 * rng_seed) % 7) as f64
+                }),
+            ),
+        ]
+    };
+    let shapes3 = [
+        ("icosphere", gbc::shapes::icosphere(1)),
+        ("dented cube", dented_cube()),
+        ("open sheet", open_sheet()),
+        ("non-manifold sheet", nonmanifold_sheet()),
+    ];
+    for (name, (v, f)) in shapes3 {
+        let pts = probing_points_nd(&v, &f, &mut rng);
+        for (wname, weighting) in weightings(5) {
+            for beta in [1.0, 1.5, 2.0, 3.0] {
+                let shape = ControlShape::new(v.clone(), f.clone()).unwrap();
+                let c = YanSchaefer::new(shape, beta, weighting.clone()).unwrap();
+                assert_rows_equal_single(&c, &pts, &format!("{name}, {wname}, beta = {beta}"));
+            }
+        }
+    }
+    for beta in [1.0, 2.0] {
+        let (v, f) = cross_polytope::<4>();
+        let pts = probing_points_nd(&v, &f, &mut rng);
+        let c = YanSchaefer::new(
+            ControlShape::new(v, f).unwrap(),
+            beta,
+            Weighting::RidgeDistance { alpha: 1.0 },
+        )
+        .unwrap();
+        assert_rows_equal_single(&c, &pts, &format!("4D cross-polytope, beta = {beta}"));
+        let (v, f) = open_cross_polytope::<5>();
+        let pts = probing_points_nd(&v, &f, &mut rng);
+        let c = YanSchaefer::new(ControlShape::new(v, f).unwrap(), beta, Weighting::Unit).unwrap();
+        assert_rows_equal_single(&c, &pts, &format!("open 5D cross-polytope, beta = {beta}"));
+    }
+    // 2D shapes outside the 2D fast path (a custom c, or beta = 3) take the generic kernel.
+    let (v, f) = graph();
+    let pts = probing_points_nd(&v, &f, &mut rng);
+    for (wname, weighting) in [
+        (
+            "custom c",
+            Weighting::custom(|p, x: &Point<f64, 2>| 1.0 + p as f64 + x.norm()),
+        ),
+        ("c = 1", Weighting::Unit),
+    ] {
+        let c = YanSchaefer::new(
+            ControlShape::new(v.clone(), f.clone()).unwrap(),
+            3.0,
+            weighting,
+        )
+        .unwrap();
+        assert_rows_equal_single(&c, &pts, &format!("graph, {wname}, beta = 3"));
+    }
+}
+
+#[test]
+fn generic_block_kernel_reports_a_failing_custom_weight() {
+    let (v, f) = octahedron();
+    let c = YanSchaefer::new(
+        ControlShape::new(v, f).unwrap(),
+        1.0,
+        Weighting::custom(|p, x: &Point<f64, 3>| if p == 3 && x[0] > 0.5 { -1.0 } else { 1.0 }),
+    )
+    .unwrap();
+    let pts: Vec<Point<f64, 3>> = (0..9)
+        .map(|i| Point::from([0.1 * i as f64, 0.1, 0.0]))
+        .collect();
+    let mut out = vec![-1.0; pts.len() * 6];
+    assert_eq!(
+        evaluate_batch(&c, &pts, &mut out),
+        Err(EvalError::InvalidWeight { pair: 3 })
+    );
+    // Points 0..=5 (x <= 0.5) come before the failing one, and are filled.
+    for (i, x) in pts.iter().take(6).enumerate() {
+        assert_eq!(&out[i * 6..(i + 1) * 6], &c.coordinates(x).unwrap()[..]);
+    }
+}

@@ -29,8 +29,11 @@
 //! - on a facet (`d_f` below `eps^2` of the shape's size) the facet's barycentric coordinates are
 //!   returned, and at a vertex the unit coordinate.
 
+mod block;
+
 use crate::coordinates::{check_query, rows_fit, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
+use crate::lanes::LANES;
 use crate::planar::{CornerInput, Planar, PlanarResult, PlanarWeight, Ring};
 use crate::shape::{power_of_two_scale, ControlShape};
 use crate::simplex::{determinant, facet_face, factorial, householder, signed_volume};
@@ -577,8 +580,8 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         } = self.split(scalars);
         for (r, out) in self.ridges.iter().zip(rho.iter_mut()) {
             let d = &diffs[r.origin];
-            let s1 = r.across[0].dot(d);
-            let s2 = r.across[1].dot(d);
+            let s1 = dot(&r.across[0], d);
+            let s2 = dot(&r.across[1], d);
             *out = (s1 * s1 + s2 * s2).sqrt();
         }
         if let Weighting::RidgeDistance { alpha } = self.weighting {
@@ -587,7 +590,8 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
                     *out = if N == 2 {
                         *rh
                     } else {
-                        (diffs[r.origin] - r.centre_offset).norm()
+                        let e = diffs[r.origin] - r.centre_offset;
+                        dot(&e, &e).sqrt()
                     };
                 }
             }
@@ -597,10 +601,10 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             T::max_value().unwrap_or(T::one() / T::default_epsilon()),
         );
         for (fi, f) in self.facets.iter().enumerate() {
-            let h = f.normal.dot(&diffs[f.vertices[0]]);
+            let h = dot(&f.normal, &diffs[f.vertices[0]]);
             let mut d = T::zero();
             for face in &f.faces {
-                let u = face.inward.dot(&diffs[face.reference]);
+                let u = dot(&face.inward, &diffs[face.reference]);
                 let r = rho[face.ridge];
                 let g = if u > T::zero() {
                     h * h / (r + u)
@@ -697,7 +701,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             out[p.apex[1]] += w * p.apex_coef[1] * heights[p.facets[0]];
             let da = &diffs[p.apex[0]];
             for j in 0..N - 1 {
-                out[p.ridge_vertices[j]] += w * p.gradients[j].dot(da);
+                out[p.ridge_vertices[j]] += w * dot(&p.gradients[j], da);
             }
             total += w * p.volume_weight;
         }
@@ -726,6 +730,15 @@ struct Scratch<'a, T> {
     heights: &'a mut [T],
     d: &'a mut [T],
     logs: &'a mut [T],
+}
+
+/// The dot product summed in index order: the per-point evaluation and the block kernel
+/// ([`block`]) use this one order, so their results agree bit for bit.
+#[inline(always)]
+fn dot<T: Real, const N: usize>(a: &Point<T, N>, b: &Point<T, N>) -> T {
+    a.iter()
+        .zip(b.iter())
+        .fold(T::zero(), |s, (x, y)| s + *x * *y)
 }
 
 enum Prepared<T> {
@@ -765,8 +778,9 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
     }
 
     /// The coordinates at many points, equal bit for bit to [`evaluate`](Self::evaluate) at
-    /// each. On a closed polygon (the `polygon` constructor) with beta in {1, 2} and c in
-    /// {1, r, r^2}, points go through a kernel that evaluates four at a time.
+    /// each, evaluated four at a time: by the closed-polygon kernel where it applies (the
+    /// `polygon` constructor, beta in {1, 2}, c in {1, r, r^2}), by the generic kernel in 3D and
+    /// up (and for 2D shapes outside the 2D fast path).
     fn evaluate_rows(
         &self,
         points: &[Point<T, N>],
@@ -777,17 +791,26 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
         if !rows_fit(n, points.len(), out.len())? {
             return Ok(());
         }
-        let mut done = 0;
-        if let Some(ring) = &self.ring {
-            // The block kernel's scratch leaves the workspace while the single-point
-            // evaluations use the rest of it.
-            let mut scratch = std::mem::take(&mut workspace.lanes);
-            let result = ring.evaluate_rows(points, out, &mut scratch, |i, row| {
-                self.evaluate(&points[i], workspace, row)
-            });
-            workspace.lanes = scratch;
-            done = result?;
-        }
+        // The block kernels' scratch leaves the workspace while the single-point evaluations
+        // (of the lanes a kernel hands back) use the rest of it.
+        let mut scratch = std::mem::take(&mut workspace.lanes);
+        let single = |i: usize, row: &mut [T]| self.evaluate(&points[i], workspace, row);
+        let result = if let Some(ring) = &self.ring {
+            ring.evaluate_rows(points, out, &mut scratch, single)
+        } else if self.planar.is_none() {
+            scratch.resize(self.block_scratch_len(), [T::zero(); LANES]);
+            pulp::Arch::new().dispatch(block::Rows {
+                coords: self,
+                points,
+                out,
+                scratch: &mut scratch,
+                single,
+            })
+        } else {
+            Ok(0)
+        };
+        workspace.lanes = scratch;
+        let done = result?;
         for (x, row) in points[done..]
             .iter()
             .zip(out[done * n..].chunks_exact_mut(n))
