@@ -5,7 +5,8 @@
 //! Each lane performs exactly the IEEE operations a one-point evaluation performs, so kernels
 //! written with it can give the same results bit for bit.
 
-use crate::Real;
+use crate::error::EvalError;
+use crate::{Point, Real};
 use std::ops::{Add, Div, Mul, Sub};
 
 /// Points per block.
@@ -113,3 +114,92 @@ lanewise!(Add, add, +);
 lanewise!(Sub, sub, -);
 lanewise!(Mul, mul, *);
 lanewise!(Div, div, /);
+
+/// A kernel that evaluates [`LANES`] points at once.
+pub(crate) trait BlockKernel<T: Real, const N: usize> {
+    /// The coordinates at `x[i]` into `rows[i]` (one row per lane, `n` values each), using
+    /// `scratch`. Returns a bit mask of the lanes the caller must evaluate one by one (their
+    /// rows are left unspecified). Implementations are `#[inline(always)]`, so that they compile
+    /// with the instruction set [`evaluate_rows`] dispatches to.
+    fn evaluate_block(
+        &self,
+        x: &[Point<T, N>; LANES],
+        rows: [&mut [T]; LANES],
+        scratch: &mut [[T; LANES]],
+    ) -> u32;
+}
+
+/// Runs `kernel` over the first `LANES * floor(points.len() / LANES)` points, into the rows of
+/// `out` (`n` values each), with the widest SIMD instructions the CPU has (AVX2 where
+/// available, detected at run time by `pulp`); `single(i, row)` evaluates point `i` alone where
+/// the kernel hands a lane back. Returns how many points were done.
+pub(crate) fn evaluate_rows<T: Real, const N: usize, K: BlockKernel<T, N>>(
+    kernel: &K,
+    n: usize,
+    points: &[Point<T, N>],
+    out: &mut [T],
+    scratch: &mut [[T; LANES]],
+    single: impl FnMut(usize, &mut [T]) -> Result<(), EvalError>,
+) -> Result<usize, EvalError> {
+    pulp::Arch::new().dispatch(Rows {
+        kernel,
+        n,
+        points,
+        out,
+        scratch,
+        single,
+    })
+}
+
+/// [`evaluate_rows`] as an operation for `pulp`'s dispatch.
+struct Rows<'a, K, T: Real, const N: usize, F> {
+    kernel: &'a K,
+    n: usize,
+    points: &'a [Point<T, N>],
+    out: &'a mut [T],
+    scratch: &'a mut [[T; LANES]],
+    single: F,
+}
+
+impl<K, T, const N: usize, F> pulp::WithSimd for Rows<'_, K, T, N, F>
+where
+    K: BlockKernel<T, N>,
+    T: Real,
+    F: FnMut(usize, &mut [T]) -> Result<(), EvalError>,
+{
+    type Output = Result<usize, EvalError>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        let Rows {
+            kernel,
+            n,
+            points,
+            out,
+            scratch,
+            mut single,
+        } = self;
+        if n == 0 {
+            return Ok(0);
+        }
+        let mut done = 0;
+        for (pts, rows) in points
+            .chunks_exact(LANES)
+            .zip(out.chunks_exact_mut(LANES * n))
+        {
+            let mut split = rows.chunks_exact_mut(n);
+            let block_rows = std::array::from_fn(|_| split.next().unwrap_or_default());
+            let x: [Point<T, N>; LANES] = std::array::from_fn(|i| pts[i]);
+            let redo = kernel.evaluate_block(&x, block_rows, scratch);
+            if redo != 0 {
+                for (i, row) in rows.chunks_exact_mut(n).enumerate() {
+                    if redo & (1 << i) != 0 {
+                        single(done + i, row)?;
+                    }
+                }
+            }
+            done += LANES;
+        }
+        Ok(done)
+    }
+}

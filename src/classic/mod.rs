@@ -59,9 +59,15 @@ pub(crate) fn normalize<T: Real>(out: &mut [T], total: T) -> Result<(), EvalErro
     if total == T::zero() || !total.is_finite() {
         return Err(EvalError::Undefined);
     }
+    // One division; a subnormal sum (whose reciprocal overflows) divides instead.
+    let inv = T::one() / total;
     let mut ok = true;
     for o in out.iter_mut() {
-        *o /= total;
+        *o = if inv.is_finite() {
+            *o * inv
+        } else {
+            *o / total
+        };
         ok &= o.is_finite();
     }
     if ok {

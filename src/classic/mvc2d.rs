@@ -1,8 +1,9 @@
 //! Mean value coordinates for polygons (Floater 2003; Hormann & Floater 2006).
 
 use super::{check_polygon, cross2, normalize, rescale, segment_coordinates};
-use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
+use crate::coordinates::{check_query, rows_fit, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
+use crate::lanes::{self, BlockKernel, Lanes, LANES};
 use crate::shape::power_of_two_scale;
 use crate::{Point, Real};
 
@@ -128,6 +129,34 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
         }
     }
 
+    /// The coordinates at many points, equal bit for bit to [`evaluate`](Self::evaluate) at
+    /// each, evaluated four at a time.
+    fn evaluate_rows(
+        &self,
+        points: &[Point<T, 2>],
+        workspace: &mut Workspace<T, 2>,
+        out: &mut [T],
+    ) -> Result<(), EvalError> {
+        let n = self.vertices.len();
+        if !rows_fit(n, points.len(), out.len())? {
+            return Ok(());
+        }
+        let mut scratch = std::mem::take(&mut workspace.lanes);
+        scratch.resize(4 * n, [T::zero(); LANES]);
+        let result = lanes::evaluate_rows(self, n, points, out, &mut scratch, |i, row| {
+            self.evaluate(&points[i], workspace, row)
+        });
+        workspace.lanes = scratch;
+        let done = result?;
+        for (x, row) in points[done..]
+            .iter()
+            .zip(out[done * n..].chunks_exact_mut(n))
+        {
+            self.evaluate(x, workspace, row)?;
+        }
+        Ok(())
+    }
+
     /// The weights `w_i` above, in the polygon's units; [`EvalError::OnBoundary`] on an edge.
     fn weights(
         &self,
@@ -144,5 +173,129 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
             Ok(Some((_, rmin))) => Ok(rescale(out, self.inv_scale / rmin)),
             Ok(None) => Err(EvalError::Undefined),
         }
+    }
+}
+
+/// [`MeanValue2d::compute`] and the normalization for [`LANES`] points at once, with the same
+/// operations in the same order in every lane; lanes at a vertex, on an edge, at a pole or not
+/// finite are handed back.
+impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
+    #[inline(always)]
+    fn evaluate_block(
+        &self,
+        x: &[Point<T, 2>; LANES],
+        rows: [&mut [T]; LANES],
+        scratch: &mut [[T; LANES]],
+    ) -> u32 {
+        let n = self.vertices.len();
+        let mut redo = 0u32;
+        for (i, (p, row)) in x.iter().zip(&rows).enumerate() {
+            if p.iter().any(|c| !c.is_finite()) || row.len() != n {
+                redo |= 1 << i;
+            }
+        }
+        if redo == (1 << LANES) - 1 || scratch.len() != 4 * n || n < 3 {
+            return (1 << LANES) - 1;
+        }
+        let (dx, rest) = scratch.split_at_mut(n);
+        let (dy, rest) = rest.split_at_mut(n);
+        let (radii, weights) = rest.split_at_mut(n);
+        let mut rmin = Lanes::splat(T::max_value().unwrap_or(T::one()));
+        let mut at_vertex = [false; LANES];
+        for (((v, dx), dy), r) in self
+            .vertices
+            .iter()
+            .zip(dx.iter_mut())
+            .zip(dy.iter_mut())
+            .zip(radii.iter_mut())
+        {
+            let u = Lanes(std::array::from_fn(|i| (x[i][0] - v[0]) * self.inv_scale));
+            let w = Lanes(std::array::from_fn(|i| (x[i][1] - v[1]) * self.inv_scale));
+            let len = (u * u + w * w).sqrt();
+            rmin = rmin.min(len);
+            for (a, l) in at_vertex.iter_mut().zip(len.0) {
+                *a |= l == T::zero();
+            }
+            (*dx, *dy, *r) = (u.0, w.0, len.0);
+        }
+        let eps2 = Lanes::splat(T::default_epsilon() * T::default_epsilon());
+        let mut on_edge = [false; LANES];
+        let at = Offsets {
+            dx: &*dx,
+            dy: &*dy,
+            radii: &*radii,
+        };
+        let last = at.half_tan(&self.edges[n - 1], (n - 1, 0), eps2, &mut on_edge);
+        let mut previous = last;
+        let mut total = Lanes::splat(T::zero());
+        for (i, w) in weights.iter_mut().enumerate() {
+            let t = if i + 1 < n {
+                at.half_tan(&self.edges[i], (i, i + 1), eps2, &mut on_edge)
+            } else {
+                last
+            };
+            let weight = (previous + t) * (rmin / Lanes(at.radii[i]));
+            *w = weight.0;
+            total = total + weight;
+            previous = t;
+        }
+        for (i, row) in rows.into_iter().enumerate() {
+            let total = total.0[i];
+            if redo & (1 << i) != 0
+                || at_vertex[i]
+                || on_edge[i]
+                || total == T::zero()
+                || !total.is_finite()
+            {
+                redo |= 1 << i;
+                continue;
+            }
+            // As `normalize`.
+            let inv = T::one() / total;
+            let mut ok = true;
+            for (o, w) in row.iter_mut().zip(weights.iter()) {
+                *o = if inv.is_finite() {
+                    w[i] * inv
+                } else {
+                    w[i] / total
+                };
+                ok &= o.is_finite();
+            }
+            if !ok {
+                redo |= 1 << i;
+            }
+        }
+        redo
+    }
+}
+
+/// The block kernel's per-vertex `X - P_i` and `|X - P_i|`, per lane.
+struct Offsets<'a, T> {
+    dx: &'a [[T; LANES]],
+    dy: &'a [[T; LANES]],
+    radii: &'a [[T; LANES]],
+}
+
+impl<T: Real> Offsets<'_, T> {
+    /// `tan(alpha_i / 2)` for the edge `e` from vertex `i` to `j`, per lane, as in
+    /// [`MeanValue2d::compute`] (one division: numerator and denominator are chosen first);
+    /// marks the lanes on the edge.
+    #[inline(always)]
+    fn half_tan(
+        &self,
+        e: &Point<T, 2>,
+        (i, j): (usize, usize),
+        eps2: Lanes<T>,
+        on_edge: &mut [bool; LANES],
+    ) -> Lanes<T> {
+        let (di_x, di_y) = (Lanes(self.dx[i]), Lanes(self.dy[i]));
+        let a = Lanes::splat(e[0]) * di_y - Lanes::splat(e[1]) * di_x;
+        let d = di_x * Lanes(self.dx[j]) + di_y * Lanes(self.dy[j]);
+        let rr = Lanes(self.radii[i]) * Lanes(self.radii[j]);
+        let near = eps2 * rr;
+        for (k, on) in on_edge.iter_mut().enumerate() {
+            *on |= d.0[k] < T::zero() && a.0[k].abs() <= near.0[k];
+        }
+        Lanes::select_nonnegative(d, a, rr - d) / Lanes::select_nonnegative(d, rr + d, a)
     }
 }

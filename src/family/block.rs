@@ -11,8 +11,7 @@
 //! point alone.
 
 use super::{Exponent, Weighting, YanSchaefer};
-use crate::error::EvalError;
-use crate::lanes::{Lanes, LANES};
+use crate::lanes::{BlockKernel, Lanes, LANES};
 use crate::{cast, Point, Real};
 
 /// `sum a[i] * b[i]` in index order, for a vector given per lane.
@@ -39,11 +38,12 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
     fn vertex_count_inner(&self) -> usize {
         self.shape.vertices().len()
     }
+}
 
-    /// The coordinates at `x[i]` into `rows[i]` by the generic path. Returns a bit mask of the
-    /// lanes the caller must evaluate one by one (their rows are left unspecified).
+/// The generic path for [`LANES`] points at once.
+impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
     #[inline(always)]
-    pub(super) fn evaluate_block(
+    fn evaluate_block(
         &self,
         x: &[Point<T, N>; LANES],
         rows: [&mut [T]; LANES],
@@ -234,53 +234,5 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             }
         }
         redo
-    }
-}
-
-/// [`YanSchaefer::evaluate_block`] over a whole batch, as an operation for `pulp`'s run-time
-/// dispatch.
-pub(super) struct Rows<'a, T: Real, const N: usize, F> {
-    pub coords: &'a YanSchaefer<T, N>,
-    pub points: &'a [Point<T, N>],
-    pub out: &'a mut [T],
-    pub scratch: &'a mut [[T; LANES]],
-    pub single: F,
-}
-
-impl<T: Real, const N: usize, F> pulp::WithSimd for Rows<'_, T, N, F>
-where
-    F: FnMut(usize, &mut [T]) -> Result<(), EvalError>,
-{
-    type Output = Result<usize, EvalError>;
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
-        let Rows {
-            coords,
-            points,
-            out,
-            scratch,
-            mut single,
-        } = self;
-        let n = coords.vertex_count_inner();
-        let mut done = 0;
-        for (pts, rows) in points
-            .chunks_exact(LANES)
-            .zip(out.chunks_exact_mut(LANES * n))
-        {
-            let mut split = rows.chunks_exact_mut(n);
-            let block_rows = std::array::from_fn(|_| split.next().unwrap_or_default());
-            let x: [Point<T, N>; LANES] = std::array::from_fn(|i| pts[i]);
-            let redo = coords.evaluate_block(&x, block_rows, scratch);
-            if redo != 0 {
-                for (i, row) in rows.chunks_exact_mut(n).enumerate() {
-                    if redo & (1 << i) != 0 {
-                        single(done + i, row)?;
-                    }
-                }
-            }
-            done += LANES;
-        }
-        Ok(done)
     }
 }

@@ -33,7 +33,7 @@ mod block;
 
 use crate::coordinates::{check_query, rows_fit, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
-use crate::lanes::LANES;
+use crate::lanes::{self, LANES};
 use crate::planar::{CornerInput, Planar, PlanarResult, PlanarWeight, Ring};
 use crate::shape::{power_of_two_scale, ControlShape};
 use crate::simplex::{determinant, facet_face, factorial, householder, signed_volume};
@@ -796,16 +796,11 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
         let mut scratch = std::mem::take(&mut workspace.lanes);
         let single = |i: usize, row: &mut [T]| self.evaluate(&points[i], workspace, row);
         let result = if let Some(ring) = &self.ring {
-            ring.evaluate_rows(points, out, &mut scratch, single)
+            scratch.resize(ring.block_scratch_len(), [T::zero(); LANES]);
+            lanes::evaluate_rows(ring, n, points, out, &mut scratch, single)
         } else if self.planar.is_none() {
             scratch.resize(self.block_scratch_len(), [T::zero(); LANES]);
-            pulp::Arch::new().dispatch(block::Rows {
-                coords: self,
-                points,
-                out,
-                scratch: &mut scratch,
-                single,
-            })
+            lanes::evaluate_rows(self, n, points, out, &mut scratch, single)
         } else {
             Ok(0)
         };

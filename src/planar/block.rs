@@ -13,8 +13,7 @@
 //! of range, a non-finite point) is reported to the caller, who evaluates that point alone.
 
 use super::{PlanarWeight, Ring};
-use crate::error::EvalError;
-use crate::lanes::{Lanes, LANES};
+use crate::lanes::{BlockKernel, Lanes, LANES};
 use crate::{Point, Real};
 
 /// `X - P` and `|X - P|` for the lanes' points and one vertex.
@@ -25,43 +24,21 @@ struct Offset<T> {
     r: Lanes<T>,
 }
 
-impl<T: Real> Ring<T> {
-    /// The coordinates of the first `LANES * floor(points.len() / LANES)` points into the rows of
-    /// `out` (`n` values each, `n` the vertex count), four at a time; `single(i, row)` evaluates
-    /// point `i` alone where the block kernel cannot. Returns how many points were done.
-    ///
-    /// The kernel runs with the widest SIMD instructions the CPU has (AVX2 where available,
-    /// detected at run time).
-    pub(crate) fn evaluate_rows<const N: usize>(
-        &self,
-        points: &[Point<T, N>],
-        out: &mut [T],
-        scratch: &mut Vec<[T; LANES]>,
-        single: impl FnMut(usize, &mut [T]) -> Result<(), EvalError>,
-    ) -> Result<usize, EvalError> {
-        scratch.resize(self.px.len(), [T::zero(); LANES]);
-        pulp::Arch::new().dispatch(Rows {
-            ring: self,
-            points,
-            out,
-            scratch,
-            single,
-        })
-    }
-
-    /// The coordinates of the points `(x[i], y[i])` into `rows[i]` (each of length `n`).
-    ///
-    /// Returns a bit mask of the lanes the caller must evaluate one by one (their rows are left
-    /// unspecified): points on or next to a segment, points whose weights leave the safe range,
-    /// and non-finite points.
+/// The closed-polygon kernel for [`LANES`] points at once; lanes on or next to a segment, whose
+/// weights leave the safe range, or not finite, are handed back.
+impl<T: Real, const N: usize> BlockKernel<T, N> for Ring<T> {
     #[inline(always)]
     fn evaluate_block(
         &self,
-        x: [T; LANES],
-        y: [T; LANES],
+        p: &[Point<T, N>; LANES],
         rows: [&mut [T]; LANES],
         scratch: &mut [[T; LANES]],
     ) -> u32 {
+        if N != 2 {
+            return (1 << LANES) - 1;
+        }
+        let x = std::array::from_fn(|i| p[i][0]);
+        let y = std::array::from_fn(|i| p[i][1]);
         match (self.weight, self.squared) {
             (PlanarWeight::Unit, false) => self.block::<false, 0>(x, y, rows, scratch),
             (PlanarWeight::Unit, true) => self.block::<true, 0>(x, y, rows, scratch),
@@ -71,8 +48,15 @@ impl<T: Real> Ring<T> {
             (PlanarWeight::DistanceSquared, true) => self.block::<true, 2>(x, y, rows, scratch),
         }
     }
+}
 
-    /// [`Ring::evaluate_block`] for beta = 2 (`SQUARED`) or 1 and `c = r^POWER`.
+impl<T: Real> Ring<T> {
+    /// The scratch the block kernel needs, in lanes.
+    pub(crate) fn block_scratch_len(&self) -> usize {
+        self.px.len()
+    }
+
+    /// The block kernel for beta = 2 (`SQUARED`) or 1 and `c = r^POWER`.
     #[inline(always)]
     fn block<const SQUARED: bool, const POWER: u8>(
         &self,
@@ -241,58 +225,6 @@ struct Carry<T> {
     to_next_2back: Lanes<T>,
     to_next_1back: Lanes<T>,
     to_self_1back: Lanes<T>,
-}
-
-/// [`Ring::evaluate_rows`] as an operation for `pulp`'s run-time dispatch.
-struct Rows<'a, T, const N: usize, F> {
-    ring: &'a Ring<T>,
-    points: &'a [Point<T, N>],
-    out: &'a mut [T],
-    /// The unnormalized coordinates of a block, vertex by vertex.
-    scratch: &'a mut [[T; LANES]],
-    single: F,
-}
-
-impl<T: Real, const N: usize, F> pulp::WithSimd for Rows<'_, T, N, F>
-where
-    F: FnMut(usize, &mut [T]) -> Result<(), EvalError>,
-{
-    type Output = Result<usize, EvalError>;
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
-        let Rows {
-            ring,
-            points,
-            out,
-            scratch,
-            mut single,
-        } = self;
-        let n = ring.px.len();
-        let mut done = 0;
-        if N < 2 || n == 0 {
-            return Ok(0);
-        }
-        for (pts, rows) in points
-            .chunks_exact(LANES)
-            .zip(out.chunks_exact_mut(LANES * n))
-        {
-            let mut split = rows.chunks_exact_mut(n);
-            let block_rows = std::array::from_fn(|_| split.next().unwrap_or_default());
-            let x = std::array::from_fn(|i| pts[i][0]);
-            let y = std::array::from_fn(|i| pts[i][1]);
-            let redo = ring.evaluate_block(x, y, block_rows, scratch);
-            if redo != 0 {
-                for (i, row) in rows.chunks_exact_mut(n).enumerate() {
-                    if redo & (1 << i) != 0 {
-                        single(done + i, row)?;
-                    }
-                }
-            }
-            done += LANES;
-        }
-        Ok(done)
-    }
 }
 
 /// Everything the block kernel reads about vertex `k`, its segment `k` and its corner `k`, side

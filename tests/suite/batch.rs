@@ -158,35 +158,48 @@ fn probing_points_nd<const N: usize>(
     pts
 }
 
+/// The batch rows equal one-point evaluations bit for bit, at every point where evaluation
+/// succeeds; with failing points in the batch, it fails with the first one's error.
 fn assert_rows_equal_single<const N: usize>(
-    c: &YanSchaefer<f64, N>,
+    c: &dyn BarycentricCoordinates<f64, N>,
     pts: &[Point<f64, N>],
     what: &str,
 ) {
     let n = c.vertex_count();
-    let mut rows = vec![0.0; pts.len() * n];
-    let batch = evaluate_batch(c, pts, &mut rows);
     let mut ws = Workspace::new();
     let mut row = vec![0.0; n];
-    for (i, x) in pts.iter().enumerate() {
+    let (mut good, mut expected, mut first_error) = (Vec::new(), Vec::new(), None);
+    for x in pts {
         match c.evaluate(x, &mut ws, &mut row) {
             Ok(()) => {
-                let got = &rows[i * n..(i + 1) * n];
-                assert!(
-                    got.iter()
-                        .zip(&row)
-                        .all(|(a, b)| a.to_bits() == b.to_bits()),
-                    "{what}, x = {x:?}:\n{got:?}\n{row:?}"
-                );
+                good.push(*x);
+                expected.extend_from_slice(&row);
             }
             Err(e) => {
-                // The batch stops at the first failing point, with its error.
-                assert_eq!(batch, Err(e), "{what}, x = {x:?}");
-                return;
+                first_error.get_or_insert(e);
             }
         }
     }
-    assert_eq!(batch, Ok(()), "{what}");
+    assert!(
+        good.len() * 4 > pts.len() * 3,
+        "{what}: too few points evaluate"
+    );
+    let rows = coordinate_matrix(c, &good).unwrap();
+    for (i, x) in good.iter().enumerate() {
+        let (got, want) = (&rows[i * n..(i + 1) * n], &expected[i * n..(i + 1) * n]);
+        assert!(
+            got.iter()
+                .zip(want)
+                .all(|(a, b)| a.to_bits() == b.to_bits()),
+            "{what}, x = {x:?}:\n{got:?}\n{want:?}"
+        );
+    }
+    let mut all = vec![0.0; pts.len() * n];
+    assert_eq!(
+        evaluate_batch(c, pts, &mut all).err(),
+        first_error,
+        "{what}"
+    );
 }
 
 #[test]
@@ -277,5 +290,24 @@ fn generic_block_kernel_reports_a_failing_custom_weight() {
     // Points 0..=5 (x <= 0.5) come before the failing one, and are filled.
     for (i, x) in pts.iter().take(6).enumerate() {
         assert_eq!(&out[i * 6..(i + 1) * 6], &c.coordinates(x).unwrap()[..]);
+    }
+}
+
+#[test]
+fn mean_value_block_kernel_rows_equal_single_points_bit_for_bit() {
+    let mut rng = Rng(23);
+    for n in [3, 4, 5, 8, 13, 32] {
+        let mut shapes = vec![
+            regular_polygon(n, 1.0),
+            perturb(&regular_polygon(n, 1.0), &mut rng, 0.1),
+        ];
+        if n % 2 == 0 {
+            shapes.push(star_polygon(n));
+        }
+        for v in shapes {
+            let pts = probing_points(&v, &mut rng);
+            let c = MeanValue2d::new(v.clone()).unwrap();
+            assert_rows_equal_single(&c, &pts, &format!("mean value, n = {n}"));
+        }
     }
 }
