@@ -10,7 +10,8 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use gbc::batch::{evaluate_batch, par_evaluate_batch};
 use gbc::{
-    shapes, BarycentricCoordinates, ControlShape, MeanValue2d, Point, Weighting, YanSchaefer,
+    shapes, BarycentricCoordinates, ControlShape, MeanValue2d, Point, Weighting, Workspace,
+    YanSchaefer,
 };
 use std::f64::consts::PI;
 use std::time::Duration;
@@ -125,6 +126,33 @@ fn run<const N: usize, C: BarycentricCoordinates<f64, N> + Sync>(
     g.finish();
 }
 
+/// The same work one point at a time through `evaluate` (what a loop without the batch
+/// functions costs).
+fn run_one_by_one<const N: usize, C: BarycentricCoordinates<f64, N>>(
+    c: &mut Criterion,
+    group: &str,
+    id: String,
+    coords: &C,
+    pts: &[Point<f64, N>],
+) {
+    let mut g = c.benchmark_group(group);
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(2))
+        .throughput(Throughput::Elements(pts.len() as u64));
+    let n = coords.vertex_count();
+    let mut out = vec![0.0; pts.len() * n];
+    let mut ws = Workspace::new();
+    g.bench_function(BenchmarkId::new("one_by_one", &id), |b| {
+        b.iter(|| {
+            for (x, row) in pts.iter().zip(out.chunks_exact_mut(n)) {
+                coords.evaluate(x, &mut ws, row).unwrap();
+            }
+        })
+    });
+    g.finish();
+}
+
 fn bench_2d(c: &mut Criterion) {
     let pts = points::<2>(100_000);
     for n in [8usize, 32, 128, 512] {
@@ -134,6 +162,9 @@ fn bench_2d(c: &mut Criterion) {
             let shape = ControlShape::polygon(v.clone()).unwrap();
             let ys = YanSchaefer::standard(shape.clone()).unwrap();
             run(c, "2d/ys_c1_beta1", name.clone(), &ys, &pts);
+            if n == 128 {
+                run_one_by_one(c, "2d/ys_c1_beta1", name.clone(), &ys, &pts);
+            }
             let ys = YanSchaefer::new(shape, 2.0, Weighting::ridge_distance(1.0)).unwrap();
             run(c, "2d/ys_cr_beta2", name.clone(), &ys, &pts);
             let mv = MeanValue2d::new(v).unwrap();
@@ -148,6 +179,9 @@ fn bench_3d(c: &mut Criterion) {
         let (v, f) = shapes::icosphere(levels);
         let name = format!("icosphere{}", v.len());
         let ys = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
+        if levels == 2 {
+            run_one_by_one(c, "3d/ys_c1_beta1", name.clone(), &ys, &pts);
+        }
         run(c, "3d/ys_c1_beta1", name, &ys, &pts);
     }
 }

@@ -38,7 +38,11 @@ def main():
             units = UNITS.get(name)
             if units is None:
                 units = int("".join(c for c in name if c.isdigit()))
-            print(f"| {group.name}/{name} | {seq:.1f} | {seq / units:.2f} | {par:.1f} | "
+            one_dir = group / "one_by_one" / name
+            one = ""
+            if one_dir.is_dir():
+                one = f" (one point at a time: {mean_ns(one_dir) / points / units:.2f})"
+            print(f"| {group.name}/{name} | {seq:.1f} | {seq / units:.2f}{one} | {par:.1f} | "
                   f"{seq / par:.2f}x |")
 
 
