@@ -173,6 +173,19 @@ fn bench_2d(c: &mut Criterion) {
     }
 }
 
+/// Beyond the fixed workloads: the star polygons as open polylines (the 2D path for shapes that
+/// are not closed polygons: polylines, skeletons, graphs).
+fn bench_polyline(c: &mut Criterion) {
+    let pts = points::<2>(100_000);
+    for n in [32usize, 512] {
+        let shape = ControlShape::polyline(polygon(n, true)).unwrap();
+        let ys = YanSchaefer::standard(shape).unwrap();
+        let name = format!("star{n}");
+        run(c, "2d/ys_c1_beta1_polyline", name.clone(), &ys, &pts);
+        run_one_by_one(c, "2d/ys_c1_beta1_polyline", name, &ys, &pts);
+    }
+}
+
 fn bench_3d(c: &mut Criterion) {
     let pts = points::<3>(20_000);
     for levels in [1usize, 2, 3] {
@@ -239,6 +252,7 @@ fn bench_nd(c: &mut Criterion) {
 criterion_group!(
     benches,
     bench_2d,
+    bench_polyline,
     bench_3d,
     bench_sheet,
     bench_nd,

@@ -31,7 +31,7 @@ def main():
             if group.name == "scaling_points":
                 points = int(name.removeprefix("points"))
             else:
-                points = POINTS.get(group.name, POINTS.get(family))
+                points = POINTS.get(group.name, POINTS.get(family.split("_")[0]))
             seq = mean_ns(bench) / points
             par_dir = group / "parallel" / name
             par = mean_ns(par_dir) / points if par_dir.is_dir() else float("nan")

@@ -778,9 +778,9 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
     }
 
     /// The coordinates at many points, equal bit for bit to [`evaluate`](Self::evaluate) at
-    /// each, evaluated four at a time: by the closed-polygon kernel where it applies (the
-    /// `polygon` constructor, beta in {1, 2}, c in {1, r, r^2}), by the generic kernel in 3D and
-    /// up (and for 2D shapes outside the 2D fast path).
+    /// each, evaluated four at a time by the kernel of the path a point would take: the
+    /// closed-polygon kernel (the `polygon` constructor), the 2D kernel (other 2D shapes with
+    /// beta in {1, 2} and c in {1, r, r^2}), or the generic kernel (3D and up, and the rest).
     fn evaluate_rows(
         &self,
         points: &[Point<T, N>],
@@ -798,11 +798,12 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
         let result = if let Some(ring) = &self.ring {
             scratch.resize(ring.block_scratch_len(), [T::zero(); LANES]);
             lanes::evaluate_rows(ring, n, points, out, &mut scratch, single)
-        } else if self.planar.is_none() {
+        } else if let Some(planar) = &self.planar {
+            scratch.resize(planar.block_scratch_len(), [T::zero(); LANES]);
+            lanes::evaluate_rows(planar, n, points, out, &mut scratch, single)
+        } else {
             scratch.resize(self.block_scratch_len(), [T::zero(); LANES]);
             lanes::evaluate_rows(self, n, points, out, &mut scratch, single)
-        } else {
-            Ok(0)
         };
         workspace.lanes = scratch;
         let done = result?;

@@ -12,7 +12,7 @@
 //! evaluations. A lane that needs anything else (a point on or next to the boundary, weights out
 //! of range, a non-finite point) is reported to the caller, who evaluates that point alone.
 
-use super::{PlanarWeight, Ring};
+use super::{Planar, PlanarWeight, Ring};
 use crate::lanes::{BlockKernel, Lanes, LANES};
 use crate::{Point, Real};
 
@@ -339,5 +339,124 @@ impl<T: Real> Block<'_, T> {
             to_self,
             w * Lanes::splat(self.vertices[k].vw),
         )
+    }
+}
+
+/// The 2D kernel for any shape (open polylines, skeletons, graphs) for [`LANES`] points at
+/// once: [`Planar::evaluate`]'s passes with a value per lane; lanes on or next to a segment,
+/// whose weights leave the safe range, or not finite, are handed back.
+impl<T: Real, const N: usize> BlockKernel<T, N> for Planar<T> {
+    #[inline(always)]
+    fn evaluate_block(
+        &self,
+        p: &[Point<T, N>; LANES],
+        rows: [&mut [T]; LANES],
+        scratch: &mut [[T; LANES]],
+    ) -> u32 {
+        let nv = self.px.len();
+        let ns = self.segments.len();
+        if N != 2 || scratch.len() != self.block_scratch_len() {
+            return (1 << LANES) - 1;
+        }
+        let xs = Lanes(std::array::from_fn(|i| p[i][0] * self.inv_scale));
+        let ys = Lanes(std::array::from_fn(|i| p[i][1] * self.inv_scale));
+        let mut redo = 0u32;
+        for (i, row) in rows.iter().enumerate() {
+            if !xs.0[i].is_finite() || !ys.0[i].is_finite() || row.len() != nv {
+                redo |= 1 << i;
+            }
+        }
+        if redo == (1 << LANES) - 1 {
+            return redo;
+        }
+        let (dx, rest) = scratch.split_at_mut(nv);
+        let (dy, rest) = rest.split_at_mut(nv);
+        let (r, rest) = rest.split_at_mut(nv);
+        let (inv_d, rest) = rest.split_at_mut(ns);
+        let (area2, acc) = rest.split_at_mut(ns);
+        for ((((dx, dy), r), px), py) in dx
+            .iter_mut()
+            .zip(dy.iter_mut())
+            .zip(r.iter_mut())
+            .zip(&self.px)
+            .zip(&self.py)
+        {
+            let u = xs - Lanes::splat(*px);
+            let v = ys - Lanes::splat(*py);
+            (*dx, *dy, *r) = (u.0, v.0, (u * u + v * v).sqrt().0);
+        }
+        let two = Lanes::splat(T::one() + T::one());
+        let tau = Lanes::splat(self.on_facet);
+        let mut on = [false; LANES];
+        for ((sg, inv_d), area2) in self
+            .segments
+            .iter()
+            .zip(inv_d.iter_mut())
+            .zip(area2.iter_mut())
+        {
+            let (dsx, dsy, rs) = (Lanes(dx[sg.s]), Lanes(dy[sg.s]), Lanes(r[sg.s]));
+            let (dtx, dty, rt) = (Lanes(dx[sg.t]), Lanes(dy[sg.t]), Lanes(r[sg.t]));
+            let a2 = dsy * Lanes::splat(sg.ex) - dsx * Lanes::splat(sg.ey);
+            let dot = dsx * dtx + dsy * dty;
+            let p = rs * rt + dot.abs();
+            let sum = rs + rt + Lanes::splat(sg.len);
+            let num = Lanes::select_nonnegative(dot, sum, sum * p);
+            let den = Lanes::select_nonnegative(dot, two * p, two * a2 * a2);
+            let limit = tau * num;
+            for (o, (den, limit)) in on.iter_mut().zip(den.0.iter().zip(limit.0)) {
+                *o |= *den <= limit;
+            }
+            (*inv_d, *area2) = ((num / den).0, a2.0);
+        }
+        acc.iter_mut().for_each(|a| *a = [T::zero(); LANES]);
+        let mut total = Lanes::splat(T::zero());
+        for c in &self.corners {
+            let mut w = Lanes(inv_d[c.f1]) * Lanes(inv_d[c.f2]);
+            if self.squared {
+                w = w * w;
+            }
+            let rc = Lanes(r[c.r]);
+            match self.weight {
+                PlanarWeight::Unit => {}
+                PlanarWeight::Distance => w = w * rc,
+                PlanarWeight::DistanceSquared => w = w * (rc * rc),
+            }
+            let add = |to: &mut [T; LANES], term: Lanes<T>| *to = (Lanes(*to) + term).0;
+            add(
+                &mut acc[c.a],
+                w * Lanes::splat(c.coef_a) * Lanes(area2[c.f2]),
+            );
+            add(
+                &mut acc[c.b],
+                w * Lanes::splat(c.coef_b) * Lanes(area2[c.f1]),
+            );
+            let to_r = Lanes(dx[c.a]) * Lanes::splat(c.gy) - Lanes(dy[c.a]) * Lanes::splat(c.gx);
+            add(&mut acc[c.r], w * to_r);
+            total = total + w * Lanes::splat(c.volume_weight);
+        }
+        for (i, row) in rows.into_iter().enumerate() {
+            let total = total.0[i];
+            if redo & (1 << i) != 0 || on[i] || !total.is_finite() || total <= self.tiny {
+                redo |= 1 << i;
+                continue;
+            }
+            let inv = T::one() / total;
+            let mut ok = true;
+            for (o, a) in row.iter_mut().zip(acc.iter()) {
+                *o = a[i] * inv;
+                ok &= o.is_finite();
+            }
+            if !ok {
+                redo |= 1 << i;
+            }
+        }
+        redo
+    }
+}
+
+impl<T: Real> Planar<T> {
+    /// The scratch the block kernel needs, in lanes.
+    pub(crate) fn block_scratch_len(&self) -> usize {
+        4 * self.px.len() + 2 * self.segments.len()
     }
 }

@@ -311,3 +311,54 @@ fn mean_value_block_kernel_rows_equal_single_points_bit_for_bit() {
         }
     }
 }
+
+#[test]
+fn planar_block_kernel_rows_equal_single_points_bit_for_bit() {
+    let mut rng = Rng(31);
+    let (sv, edges, walk) = skeleton();
+    let (gv, gedges) = graph();
+    let line = vec![
+        Point::from([0.0, 0.0]),
+        Point::from([1.0, 0.2]),
+        Point::from([1.5, 1.0]),
+        Point::from([0.7, 1.6]),
+    ];
+    let line_edges = vec![[0, 1], [1, 2], [2, 3]];
+    let shapes = [
+        (
+            "skeleton walk",
+            ControlShape::closed_walk(sv.clone(), &walk).unwrap(),
+            &sv,
+            &edges,
+        ),
+        (
+            "skeleton tree",
+            ControlShape::new(sv.clone(), edges.clone()).unwrap(),
+            &sv,
+            &edges,
+        ),
+        (
+            "graph",
+            ControlShape::new(gv.clone(), gedges.clone()).unwrap(),
+            &gv,
+            &gedges,
+        ),
+        (
+            "polyline",
+            ControlShape::polyline(line.clone()).unwrap(),
+            &line,
+            &line_edges,
+        ),
+    ];
+    for (name, shape, v, f) in shapes {
+        let pts = probing_points_nd(v, f, &mut rng);
+        for alpha in [0.0, 1.0, 2.0] {
+            for beta in [1.0, 2.0] {
+                let c = YanSchaefer::new(shape.clone(), beta, Weighting::RidgeDistance { alpha })
+                    .unwrap();
+                let what = format!("{name}, alpha = {alpha}, beta = {beta}");
+                assert_rows_equal_single(&c, &pts, &what);
+            }
+        }
+    }
+}
