@@ -110,10 +110,17 @@ impl<T: Real> Ring<T> {
             to_next_1back: to_next_1,
             to_self_1back: to_self_1,
         };
-        for k in 2..n - 1 {
-            ctx.step::<SQUARED, POWER>(k, &mut carry, ctx.offset(k + 1), &mut sums, scratch);
+        // (The last two corners reuse vertex n - 1 and segment n - 1 from above.)
+        for k in 2..n.saturating_sub(2) {
+            let ahead = ctx.offset(k + 1);
+            let seg = ctx.segment(k, carry.here, ahead);
+            ctx.step::<SQUARED, POWER>(k, &mut carry, ahead, seg, &mut sums, scratch);
         }
-        ctx.step::<SQUARED, POWER>(n - 1, &mut carry, first, &mut sums, scratch);
+        if n >= 4 {
+            let seg = ctx.segment(n - 2, carry.here, last);
+            ctx.step::<SQUARED, POWER>(n - 2, &mut carry, last, seg, &mut sums, scratch);
+        }
+        ctx.step::<SQUARED, POWER>(n - 1, &mut carry, first, seg_last, &mut sums, scratch);
         // Vertex n - 1 (corners n - 2, n - 1, 0) and vertex 0 (corners n - 1, 0, 1).
         let s = carry;
         scratch[n - 1] = (to_prev_0 + s.to_next_2back + s.to_self_1back).0;
@@ -255,19 +262,20 @@ struct Block<'a, T> {
 }
 
 impl<T: Real> Block<'_, T> {
-    /// Corner `k` (`2 <= k < n`), with `X - P_{k+1}` in `ahead`: accumulates its terms, writes
-    /// the coordinate of vertex `k - 1` and moves `carry` on by one vertex.
+    /// Corner `k` (`2 <= k < n`), with `X - P_{k+1}` in `ahead` and segment `k` in `seg`:
+    /// accumulates its terms, writes the coordinate of vertex `k - 1` and moves `carry` on by
+    /// one vertex.
     #[inline(always)]
     fn step<const SQUARED: bool, const POWER: u8>(
         &self,
         k: usize,
         carry: &mut Carry<T>,
         ahead: Offset<T>,
+        seg: (Lanes<T>, Lanes<T>),
         sums: &mut Sums<T>,
         scratch: &mut [[T; LANES]],
     ) {
         let s = *carry;
-        let seg = self.segment(k, s.here, ahead);
         let (to_prev, to_next, to_self, term) =
             self.corner::<SQUARED, POWER>(k, s.seg_prev, seg, s.behind, s.here.r);
         sums.add(k, term, seg.0);
