@@ -1,7 +1,7 @@
 //! Batch evaluation: many points at once, into a dense row-major matrix (points x vertices), a
 //! caller's buffer, or a stream of rows; in parallel on all cores with the `rayon` feature.
 
-use crate::coordinates::{rows_fit, BarycentricCoordinates, Workspace};
+use crate::coordinates::{BarycentricCoordinates, Workspace};
 use crate::error::EvalError;
 use crate::{Point, Real};
 
@@ -97,7 +97,7 @@ where
 {
     use rayon::prelude::*;
     let n = coords.vertex_count();
-    if !rows_fit(n, points.len(), out.len())? {
+    if !crate::coordinates::rows_fit(n, points.len(), out.len())? {
         return Ok(());
     }
     // Blocks of rows share a workspace: about eight blocks per thread, so scheduling costs

@@ -34,6 +34,22 @@ impl<T: Real> Binding<T> {
         })
     }
 
+    /// [`Binding::new`] on all cores (rayon): the same coordinates, bit for bit.
+    #[cfg(feature = "rayon")]
+    pub fn par_new<const N: usize, C>(coords: &C, points: &[Point<T, N>]) -> Result<Self, EvalError>
+    where
+        T: Send + Sync,
+        C: BarycentricCoordinates<T, N> + Sync + ?Sized,
+    {
+        let vertex_count = coords.vertex_count();
+        let mut coordinates = vec![T::zero(); points.len() * vertex_count];
+        crate::batch::par_evaluate_batch(coords, points, &mut coordinates)?;
+        Ok(Self {
+            vertex_count,
+            coordinates,
+        })
+    }
+
     /// The number of bound points.
     pub fn len(&self) -> usize {
         self.coordinates
@@ -78,13 +94,41 @@ impl<T: Real> Binding<T> {
             .iter_mut()
             .zip(self.coordinates.chunks_exact(self.vertex_count))
         {
-            let mut p = Point::<T, N>::zeros();
-            for (l, v) in row.iter().zip(cage) {
-                p += v * *l;
-            }
-            *y = p;
+            *y = Self::combine(row, cage);
         }
         Ok(())
+    }
+
+    /// [`Binding::deform_into`] on all cores (rayon): the same positions, bit for bit.
+    #[cfg(feature = "rayon")]
+    pub fn par_deform_into<const N: usize>(
+        &self,
+        cage: &[Point<T, N>],
+        out: &mut [Point<T, N>],
+    ) -> Result<(), EvalError>
+    where
+        T: Send + Sync,
+    {
+        use rayon::prelude::*;
+        if cage.len() != self.vertex_count || out.len() != self.len() || self.vertex_count == 0 {
+            // The lengths are wrong or there is nothing to do: as the sequential version.
+            return self.deform_into(cage, out);
+        }
+        out.par_iter_mut()
+            .zip(self.coordinates.par_chunks_exact(self.vertex_count))
+            .with_min_len(256)
+            .for_each(|(y, row)| *y = Self::combine(row, cage));
+        Ok(())
+    }
+
+    /// `sum_v lambda_v P'_v` for one bound point.
+    #[inline]
+    fn combine<const N: usize>(row: &[T], cage: &[Point<T, N>]) -> Point<T, N> {
+        let mut p = Point::<T, N>::zeros();
+        for (l, v) in row.iter().zip(cage) {
+            p += v * *l;
+        }
+        p
     }
 
     /// The bound points for the cage vertices at `cage`, in a new vector.

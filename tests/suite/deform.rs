@@ -56,3 +56,28 @@ fn deformation_3d() {
         .collect();
     affine_check(&Binding::new(&mv, &inside).unwrap(), &v, &inside);
 }
+
+#[test]
+fn parallel_binding_and_deformation_equal_sequential() {
+    let (v, f) = gbc::shapes::icosphere::<f64>(1);
+    let ys = YanSchaefer::standard(ControlShape::new(v.clone(), f).unwrap()).unwrap();
+    let mut rng = Rng(9);
+    let pts: Vec<Point<f64, 3>> = (0..3001).map(|_| rng.point::<3>(0.9)).collect();
+    let seq = Binding::new(&ys, &pts).unwrap();
+    let par = Binding::par_new(&ys, &pts).unwrap();
+    for i in 0..pts.len() {
+        assert_eq!(seq.coordinates(i), par.coordinates(i));
+    }
+    let moved: Vec<Point<f64, 3>> = v
+        .iter()
+        .map(|p| p * 1.5 + Point::from([0.0, p[0], 0.0]))
+        .collect();
+    let want = seq.deform(&moved).unwrap();
+    let mut got = vec![Point::zeros(); pts.len()];
+    par.par_deform_into(&moved, &mut got).unwrap();
+    assert_eq!(want, got);
+    assert!(matches!(
+        par.par_deform_into(&moved[1..], &mut got),
+        Err(EvalError::BufferLength { .. })
+    ));
+}
