@@ -50,7 +50,7 @@ impl<T: Real> Lanes<T> {
         self.map(|x| x - x)
     }
 
-    /// Per lane: the larger of the two (the first where they are unordered).
+    /// Per lane: the larger of the two (the second where they are unordered).
     #[inline(always)]
     pub(crate) fn max(self, other: Self) -> Self {
         self.zip(other, |a, b| if a > b { a } else { b })
