@@ -62,40 +62,34 @@ impl<T: Real> Lanes<T> {
         self.zip(other, |a, b| a.min(b))
     }
 
-    /// Per lane: `if c > 0 { a } else { b }`.
+    /// Per lane: `if test(c) { a } else { b }`.
     #[inline(always)]
-    pub(crate) fn select_positive(c: Self, a: Self, b: Self) -> Self {
+    fn select(c: Self, a: Self, b: Self, test: impl Fn(T) -> bool) -> Self {
         Self(std::array::from_fn(|i| {
-            if c.0[i] > T::zero() {
+            if test(c.0[i]) {
                 a.0[i]
             } else {
                 b.0[i]
             }
         }))
+    }
+
+    /// Per lane: `if c > 0 { a } else { b }`.
+    #[inline(always)]
+    pub(crate) fn select_positive(c: Self, a: Self, b: Self) -> Self {
+        Self::select(c, a, b, |c| c > T::zero())
     }
 
     /// Per lane: `if c == 0 { a } else { b }`.
     #[inline(always)]
     pub(crate) fn select_zero(c: Self, a: Self, b: Self) -> Self {
-        Self(std::array::from_fn(|i| {
-            if c.0[i] == T::zero() {
-                a.0[i]
-            } else {
-                b.0[i]
-            }
-        }))
+        Self::select(c, a, b, |c| c == T::zero())
     }
 
     /// Per lane: `if c >= 0 { a } else { b }`.
     #[inline(always)]
     pub(crate) fn select_nonnegative(c: Self, a: Self, b: Self) -> Self {
-        Self(std::array::from_fn(|i| {
-            if c.0[i] >= T::zero() {
-                a.0[i]
-            } else {
-                b.0[i]
-            }
-        }))
+        Self::select(c, a, b, |c| c >= T::zero())
     }
 }
 
