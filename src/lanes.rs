@@ -5,6 +5,7 @@
 //! Each lane performs exactly the IEEE operations a one-point evaluation performs, so kernels
 //! written with it can give the same results bit for bit.
 
+use crate::coordinates::{rows_fit, BarycentricCoordinates, Workspace};
 use crate::error::EvalError;
 use crate::{Point, Real};
 use std::ops::{Add, Div, Mul, Sub};
@@ -111,6 +112,9 @@ lanewise!(Div, div, /);
 
 /// A kernel that evaluates [`LANES`] points at once.
 pub(crate) trait BlockKernel<T: Real, const N: usize> {
+    /// The scratch [`BlockKernel::evaluate_block`] needs, in lanes.
+    fn block_scratch_len(&self) -> usize;
+
     /// The coordinates at `x[i]` into `rows[i]` (one row per lane, `n` values each), using
     /// `scratch`. Returns a bit mask of the lanes the caller must evaluate one by one (their
     /// rows are left unspecified). Implementations are `#[inline(always)]`, so that they compile
@@ -123,26 +127,78 @@ pub(crate) trait BlockKernel<T: Real, const N: usize> {
     ) -> u32;
 }
 
-/// Runs `kernel` over the first `LANES * floor(points.len() / LANES)` points, into the rows of
-/// `out` (`n` values each), with the widest SIMD instructions the CPU has (AVX2 where
-/// available, detected at run time by `pulp`); `single(i, row)` evaluates point `i` alone where
-/// the kernel hands a lane back. Returns how many points were done.
-pub(crate) fn evaluate_rows<T: Real, const N: usize, K: BlockKernel<T, N>>(
+/// [`BarycentricCoordinates::evaluate_rows`] for `coords` with a block kernel: four points at a
+/// time through `kernel`, with the widest SIMD instructions the CPU has (AVX2 where available,
+/// detected at run time by `pulp`), and the lanes the kernel hands back and the last
+/// `points.len() % LANES` points through `coords.evaluate`.
+pub(crate) fn evaluate_rows<T, const N: usize, C, K>(
+    coords: &C,
     kernel: &K,
-    n: usize,
     points: &[Point<T, N>],
+    workspace: &mut Workspace<T, N>,
     out: &mut [T],
-    scratch: &mut [[T; LANES]],
-    single: impl FnMut(usize, &mut [T]) -> Result<(), EvalError>,
-) -> Result<usize, EvalError> {
-    pulp::Arch::new().dispatch(Rows {
+) -> Result<(), EvalError>
+where
+    T: Real,
+    C: BarycentricCoordinates<T, N> + ?Sized,
+    K: BlockKernel<T, N>,
+{
+    let n = coords.vertex_count();
+    if !rows_fit(n, points.len(), out.len())? {
+        return Ok(());
+    }
+    // The kernel's scratch leaves the workspace while the one-point evaluations (of the lanes
+    // handed back) use the rest of it.
+    let mut scratch = std::mem::take(&mut workspace.lanes);
+    scratch.resize(kernel.block_scratch_len(), [T::zero(); LANES]);
+    let result = pulp::Arch::new().dispatch(Rows {
         kernel,
         n,
         points,
-        out,
-        scratch,
-        single,
-    })
+        out: &mut *out,
+        scratch: &mut scratch,
+        single: |i: usize, row: &mut [T]| coords.evaluate(&points[i], workspace, row),
+    });
+    workspace.lanes = scratch;
+    let done = result?;
+    for (x, row) in points[done..]
+        .iter()
+        .zip(out[done * n..].chunks_exact_mut(n))
+    {
+        coords.evaluate(x, workspace, row)?;
+    }
+    Ok(())
+}
+
+/// The last step of a block kernel: row `i` becomes lane `i` of `acc` (one value per vertex)
+/// scaled by `scale(value, 1 / W_i, W_i)`, for every lane that is `usable`; returns the bit mask
+/// of the other lanes and of those where a coordinate is not finite.
+#[inline(always)]
+pub(crate) fn write_rows<T: Real>(
+    rows: [&mut [T]; LANES],
+    acc: &[[T; LANES]],
+    total: Lanes<T>,
+    usable: [bool; LANES],
+    scale: impl Fn(T, T, T) -> T,
+) -> u32 {
+    let mut redo = 0;
+    for (i, row) in rows.into_iter().enumerate() {
+        if !usable[i] {
+            redo |= 1 << i;
+            continue;
+        }
+        let total = total.0[i];
+        let inv = T::one() / total;
+        let mut ok = true;
+        for (o, a) in row.iter_mut().zip(acc) {
+            *o = scale(a[i], inv, total);
+            ok &= o.is_finite();
+        }
+        if !ok {
+            redo |= 1 << i;
+        }
+    }
+    redo
 }
 
 /// [`evaluate_rows`] as an operation for `pulp`'s dispatch.

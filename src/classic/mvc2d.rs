@@ -1,7 +1,7 @@
 //! Mean value coordinates for polygons (Floater 2003; Hormann & Floater 2006).
 
 use super::{check_polygon, cross2, normalize, rescale, segment_coordinates};
-use crate::coordinates::{check_query, rows_fit, BarycentricCoordinates, Workspace};
+use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
 use crate::lanes::{self, BlockKernel, Lanes, LANES};
 use crate::shape::power_of_two_scale;
@@ -137,24 +137,7 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
         workspace: &mut Workspace<T, 2>,
         out: &mut [T],
     ) -> Result<(), EvalError> {
-        let n = self.vertices.len();
-        if !rows_fit(n, points.len(), out.len())? {
-            return Ok(());
-        }
-        let mut scratch = std::mem::take(&mut workspace.lanes);
-        scratch.resize(4 * n, [T::zero(); LANES]);
-        let result = lanes::evaluate_rows(self, n, points, out, &mut scratch, |i, row| {
-            self.evaluate(&points[i], workspace, row)
-        });
-        workspace.lanes = scratch;
-        let done = result?;
-        for (x, row) in points[done..]
-            .iter()
-            .zip(out[done * n..].chunks_exact_mut(n))
-        {
-            self.evaluate(x, workspace, row)?;
-        }
-        Ok(())
+        lanes::evaluate_rows(self, self, points, workspace, out)
     }
 
     /// The weights `w_i` above, in the polygon's units; [`EvalError::OnBoundary`] on an edge.
@@ -180,6 +163,10 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
 /// operations in the same order in every lane; lanes at a vertex, on an edge, at a pole or not
 /// finite are handed back.
 impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
+    fn block_scratch_len(&self) -> usize {
+        4 * self.vertices.len()
+    }
+
     #[inline(always)]
     fn evaluate_block(
         &self,
@@ -194,7 +181,7 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
                 redo |= 1 << i;
             }
         }
-        if redo == (1 << LANES) - 1 || scratch.len() != 4 * n || n < 3 {
+        if redo == (1 << LANES) - 1 || scratch.len() != self.block_scratch_len() || n < 3 {
             return (1 << LANES) - 1;
         }
         let (dx, rest) = scratch.split_at_mut(n);
@@ -239,33 +226,22 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
             total = total + weight;
             previous = t;
         }
-        for (i, row) in rows.into_iter().enumerate() {
+        // Normalize, as `normalize` does.
+        let usable = std::array::from_fn(|i| {
             let total = total.0[i];
-            if redo & (1 << i) != 0
-                || at_vertex[i]
-                || on_edge[i]
-                || total == T::zero()
-                || !total.is_finite()
-            {
-                redo |= 1 << i;
-                continue;
+            redo & (1 << i) == 0
+                && !at_vertex[i]
+                && !on_edge[i]
+                && total != T::zero()
+                && total.is_finite()
+        });
+        redo | lanes::write_rows(rows, weights, total, usable, |w, inv, total| {
+            if inv.is_finite() {
+                w * inv
+            } else {
+                w / total
             }
-            // As `normalize`.
-            let inv = T::one() / total;
-            let mut ok = true;
-            for (o, w) in row.iter_mut().zip(weights.iter()) {
-                *o = if inv.is_finite() {
-                    w[i] * inv
-                } else {
-                    w[i] / total
-                };
-                ok &= o.is_finite();
-            }
-            if !ok {
-                redo |= 1 << i;
-            }
-        }
-        redo
+        })
     }
 }
 

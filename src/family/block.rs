@@ -11,7 +11,7 @@
 //! point alone.
 
 use super::{Exponent, Weighting, YanSchaefer};
-use crate::lanes::{BlockKernel, Lanes, LANES};
+use crate::lanes::{self, BlockKernel, Lanes, LANES};
 use crate::{cast, Point, Real};
 
 /// `sum a[i] * b[i]` in index order, for a vector given per lane.
@@ -24,24 +24,17 @@ fn dot<T: Real, const N: usize>(a: &Point<T, N>, b: &[[T; LANES]]) -> Lanes<T> {
     s
 }
 
-impl<T: Real, const N: usize> YanSchaefer<T, N> {
-    /// Scratch needed by [`YanSchaefer::evaluate_block`], in lanes.
-    pub(super) fn block_scratch_len(&self) -> usize {
+/// The generic path for [`LANES`] points at once.
+impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
+    fn block_scratch_len(&self) -> usize {
         let (v, r, f) = (
-            self.vertex_count_inner(),
+            self.shape.vertices().len(),
             self.ridges.len(),
             self.facets.len(),
         );
         v * N + 2 * r + 2 * f + v
     }
 
-    fn vertex_count_inner(&self) -> usize {
-        self.shape.vertices().len()
-    }
-}
-
-/// The generic path for [`LANES`] points at once.
-impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
     #[inline(always)]
     fn evaluate_block(
         &self,
@@ -49,7 +42,7 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
         rows: [&mut [T]; LANES],
         scratch: &mut [[T; LANES]],
     ) -> u32 {
-        let nv = self.vertex_count_inner();
+        let nv = self.shape.vertices().len();
         let (nr, nf) = (self.ridges.len(), self.facets.len());
         let mut redo = 0u32;
         for (i, (p, row)) in x.iter().zip(&rows).enumerate() {
@@ -216,23 +209,58 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
             total = total + w * Lanes::splat(p.volume_weight);
         }
 
-        // Normalize, row by row.
-        for (i, row) in rows.into_iter().enumerate() {
+        // Normalize, as the one-point path does.
+        let usable = std::array::from_fn(|i| {
             let total = total.0[i];
-            if redo & (1 << i) != 0 || failed[i] || total <= T::zero() || !total.is_finite() {
-                redo |= 1 << i;
-                continue;
-            }
-            let inv = T::one() / total;
-            let mut ok = true;
-            for (o, a) in row.iter_mut().zip(acc.iter()) {
-                *o = a[i] * inv;
-                ok &= o.is_finite();
-            }
-            if !ok {
-                redo |= 1 << i;
-            }
-        }
-        redo
+            redo & (1 << i) == 0 && !failed[i] && total > T::zero() && total.is_finite()
+        });
+        redo | lanes::write_rows(rows, acc, total, usable, |a, inv, _| a * inv)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::lanes::{BlockKernel, LANES};
+    use crate::{shapes, ControlShape, Point, Weighting, YanSchaefer};
+
+    /// Runs `kernel` on four ordinary points (off the boundary) and returns the lanes it hands
+    /// back: none, or the block kernels would silently do nothing (and batches lose their
+    /// speed, not their results).
+    fn handed_back<const N: usize>(
+        kernel: &impl BlockKernel<f64, N>,
+        n: usize,
+        x: [Point<f64, N>; LANES],
+    ) -> u32 {
+        let mut rows = vec![0.0; LANES * n];
+        let mut scratch = vec![[0.0; LANES]; kernel.block_scratch_len()];
+        let mut split = rows.chunks_exact_mut(n);
+        let rows = std::array::from_fn(|_| split.next().unwrap());
+        kernel.evaluate_block(&x, rows, &mut scratch)
+    }
+
+    #[test]
+    fn block_kernels_take_ordinary_points() {
+        let x2 = [[0.1, 0.2], [-0.3, 0.05], [2.0, 1.0], [0.0, -0.6]].map(Point::from);
+        let polygon = ControlShape::polygon(shapes::regular_polygon(12, 1.0)).unwrap();
+        let ring = YanSchaefer::standard(polygon.clone()).unwrap();
+        assert_eq!(handed_back(ring.ring.as_ref().unwrap(), 12, x2), 0);
+        let open = ControlShape::polyline(shapes::regular_polygon(12, 1.0)).unwrap();
+        let planar = YanSchaefer::standard(open).unwrap();
+        assert!(planar.ring.is_none());
+        assert_eq!(handed_back(planar.planar.as_ref().unwrap(), 12, x2), 0);
+        let generic = YanSchaefer::new(polygon, 3.0, Weighting::Unit).unwrap();
+        assert!(generic.planar.is_none());
+        assert_eq!(handed_back(&generic, 12, x2), 0);
+        let (v, f) = shapes::icosphere::<f64>(1);
+        let sphere = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
+        let x3 = [
+            [0.1, 0.2, 0.3],
+            [-0.3, 0.05, 0.0],
+            [2.0, 1.0, -1.0],
+            [0.0, -0.6, 0.1],
+        ];
+        assert_eq!(handed_back(&sphere, 42, x3.map(Point::from)), 0);
+        let mean_value = crate::MeanValue2d::new(shapes::regular_polygon(12, 1.0)).unwrap();
+        assert_eq!(handed_back(&mean_value, 12, x2), 0);
     }
 }

@@ -31,9 +31,9 @@
 
 mod block;
 
-use crate::coordinates::{check_query, rows_fit, BarycentricCoordinates, Workspace};
+use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
-use crate::lanes::{self, LANES};
+use crate::lanes;
 use crate::planar::{CornerInput, Planar, PlanarResult, PlanarWeight, Ring};
 use crate::shape::{power_of_two_scale, ControlShape};
 use crate::simplex::{determinant, facet_face, factorial, householder, signed_volume};
@@ -787,33 +787,11 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
         workspace: &mut Workspace<T, N>,
         out: &mut [T],
     ) -> Result<(), EvalError> {
-        let n = self.vertex_count();
-        if !rows_fit(n, points.len(), out.len())? {
-            return Ok(());
+        match (&self.ring, &self.planar) {
+            (Some(ring), _) => lanes::evaluate_rows(self, ring, points, workspace, out),
+            (None, Some(planar)) => lanes::evaluate_rows(self, planar, points, workspace, out),
+            (None, None) => lanes::evaluate_rows(self, self, points, workspace, out),
         }
-        // The block kernels' scratch leaves the workspace while the single-point evaluations
-        // (of the lanes a kernel hands back) use the rest of it.
-        let mut scratch = std::mem::take(&mut workspace.lanes);
-        let single = |i: usize, row: &mut [T]| self.evaluate(&points[i], workspace, row);
-        let result = if let Some(ring) = &self.ring {
-            scratch.resize(ring.block_scratch_len(), [T::zero(); LANES]);
-            lanes::evaluate_rows(ring, n, points, out, &mut scratch, single)
-        } else if let Some(planar) = &self.planar {
-            scratch.resize(planar.block_scratch_len(), [T::zero(); LANES]);
-            lanes::evaluate_rows(planar, n, points, out, &mut scratch, single)
-        } else {
-            scratch.resize(self.block_scratch_len(), [T::zero(); LANES]);
-            lanes::evaluate_rows(self, n, points, out, &mut scratch, single)
-        };
-        workspace.lanes = scratch;
-        let done = result?;
-        for (x, row) in points[done..]
-            .iter()
-            .zip(out[done * n..].chunks_exact_mut(n))
-        {
-            self.evaluate(x, workspace, row)?;
-        }
-        Ok(())
     }
 
     /// The paper's homogeneous weights `w_P` (Eq. 7, 11, 13; with the dimension constant kappa

@@ -13,7 +13,7 @@
 //! of range, a non-finite point) is reported to the caller, who evaluates that point alone.
 
 use super::{Planar, PlanarWeight, Ring};
-use crate::lanes::{BlockKernel, Lanes, LANES};
+use crate::lanes::{self, BlockKernel, Lanes, LANES};
 use crate::{Point, Real};
 
 /// `X - P` and `|X - P|` for the lanes' points and one vertex.
@@ -27,6 +27,10 @@ struct Offset<T> {
 /// The closed-polygon kernel for [`LANES`] points at once; lanes on or next to a segment, whose
 /// weights leave the safe range, or not finite, are handed back.
 impl<T: Real, const N: usize> BlockKernel<T, N> for Ring<T> {
+    fn block_scratch_len(&self) -> usize {
+        self.px.len()
+    }
+
     #[inline(always)]
     fn evaluate_block(
         &self,
@@ -51,11 +55,6 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for Ring<T> {
 }
 
 impl<T: Real> Ring<T> {
-    /// The scratch the block kernel needs, in lanes.
-    pub(crate) fn block_scratch_len(&self) -> usize {
-        self.px.len()
-    }
-
     /// The block kernel for beta = 2 (`SQUARED`) or 1 and `c = r^POWER`.
     #[inline(always)]
     fn block<const SQUARED: bool, const POWER: u8>(
@@ -354,6 +353,10 @@ impl<T: Real> Block<'_, T> {
 /// once: [`Planar::evaluate`]'s passes with a value per lane; lanes on or next to a segment,
 /// whose weights leave the safe range, or not finite, are handed back.
 impl<T: Real, const N: usize> BlockKernel<T, N> for Planar<T> {
+    fn block_scratch_len(&self) -> usize {
+        4 * self.px.len() + 2 * self.segments.len()
+    }
+
     #[inline(always)]
     fn evaluate_block(
         &self,
@@ -363,7 +366,7 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for Planar<T> {
     ) -> u32 {
         let nv = self.px.len();
         let ns = self.segments.len();
-        if N != 2 || scratch.len() != self.block_scratch_len() {
+        if N != 2 || scratch.len() != BlockKernel::<T, N>::block_scratch_len(self) {
             return (1 << LANES) - 1;
         }
         let xs = Lanes(std::array::from_fn(|i| p[i][0] * self.inv_scale));
@@ -442,29 +445,11 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for Planar<T> {
             add(&mut acc[c.r], w * to_r);
             total = total + w * Lanes::splat(c.volume_weight);
         }
-        for (i, row) in rows.into_iter().enumerate() {
+        // Normalize, as Planar::evaluate does.
+        let usable = std::array::from_fn(|i| {
             let total = total.0[i];
-            if redo & (1 << i) != 0 || on[i] || !total.is_finite() || total <= self.tiny {
-                redo |= 1 << i;
-                continue;
-            }
-            let inv = T::one() / total;
-            let mut ok = true;
-            for (o, a) in row.iter_mut().zip(acc.iter()) {
-                *o = a[i] * inv;
-                ok &= o.is_finite();
-            }
-            if !ok {
-                redo |= 1 << i;
-            }
-        }
-        redo
-    }
-}
-
-impl<T: Real> Planar<T> {
-    /// The scratch the block kernel needs, in lanes.
-    pub(crate) fn block_scratch_len(&self) -> usize {
-        4 * self.px.len() + 2 * self.segments.len()
+            redo & (1 << i) == 0 && !on[i] && total.is_finite() && total > self.tiny
+        });
+        redo | lanes::write_rows(rows, acc, total, usable, |a, inv, _| a * inv)
     }
 }
