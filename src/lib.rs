@@ -94,4 +94,5 @@ mod book {
     chapter!(Numerics, "07-numerics.md");
     chapter!(Comparisons, "08-comparisons.md");
     chapter!(Using, "09-using.md");
+    chapter!(Performance, "10-performance.md");
 }
