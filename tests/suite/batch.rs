@@ -3,8 +3,8 @@
 use super::common::*;
 use gbc::batch::{coordinate_matrix, evaluate_batch, for_each_row, par_evaluate_batch};
 use gbc::{
-    BarycentricCoordinates, ControlShape, EvalError, MeanValue2d, Point, Weighting, Workspace,
-    YanSchaefer,
+    BarycentricCoordinates, ControlShape, EvalError, MeanValue2d, Point, Real, Weighting,
+    Workspace, YanSchaefer,
 };
 
 #[test]
@@ -158,16 +158,21 @@ fn probing_points_nd<const N: usize>(
     pts
 }
 
+/// Equal, including the sign of zero (outputs are never NaN).
+fn same_bits<T: Real>(a: T, b: T) -> bool {
+    a == b && a.is_sign_negative() == b.is_sign_negative()
+}
+
 /// The batch rows equal one-point evaluations bit for bit, at every point where evaluation
 /// succeeds; with failing points in the batch, it fails with the first one's error.
-fn assert_rows_equal_single<const N: usize>(
-    c: &dyn BarycentricCoordinates<f64, N>,
-    pts: &[Point<f64, N>],
+fn assert_rows_equal_single<T: Real, const N: usize>(
+    c: &dyn BarycentricCoordinates<T, N>,
+    pts: &[Point<T, N>],
     what: &str,
 ) {
     let n = c.vertex_count();
     let mut ws = Workspace::new();
-    let mut row = vec![0.0; n];
+    let mut row = vec![T::zero(); n];
     let (mut good, mut expected, mut first_error) = (Vec::new(), Vec::new(), None);
     for x in pts {
         match c.evaluate(x, &mut ws, &mut row) {
@@ -188,18 +193,39 @@ fn assert_rows_equal_single<const N: usize>(
     for (i, x) in good.iter().enumerate() {
         let (got, want) = (&rows[i * n..(i + 1) * n], &expected[i * n..(i + 1) * n]);
         assert!(
-            got.iter()
-                .zip(want)
-                .all(|(a, b)| a.to_bits() == b.to_bits()),
+            got.iter().zip(want).all(|(a, b)| same_bits(*a, *b)),
             "{what}, x = {x:?}:\n{got:?}\n{want:?}"
         );
     }
-    let mut all = vec![0.0; pts.len() * n];
+    let mut all = vec![T::zero(); pts.len() * n];
     assert_eq!(
         evaluate_batch(c, pts, &mut all).err(),
         first_error,
         "{what}"
     );
+}
+
+#[test]
+fn block_kernels_in_f32_equal_single_points() {
+    let mut rng = Rng(41);
+    let (v, f) = gbc::shapes::icosphere::<f64>(1);
+    let pts = to_f32(&probing_points_nd(&v, &f, &mut rng));
+    let (v32, f32s) = (to_f32(&v), f.clone());
+    for beta in [1.0f32, 2.0, 2.5] {
+        let c = YanSchaefer::new(
+            ControlShape::new(v32.clone(), f32s.clone()).unwrap(),
+            beta,
+            Weighting::RidgeDistance { alpha: 1.0 },
+        )
+        .unwrap();
+        assert_rows_equal_single(&c, &pts, &format!("f32 icosphere, beta = {beta}"));
+    }
+    let star = star_polygon(12);
+    let pts = to_f32(&probing_points(&star, &mut rng));
+    let mv = MeanValue2d::new(to_f32(&star)).unwrap();
+    assert_rows_equal_single(&mv, &pts, "f32 mean value");
+    let line = YanSchaefer::standard(ControlShape::polyline(to_f32(&star)).unwrap()).unwrap();
+    assert_rows_equal_single(&line, &pts, "f32 polyline");
 }
 
 #[test]
