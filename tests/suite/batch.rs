@@ -276,6 +276,10 @@ fn generic_block_kernel_rows_equal_single_points_bit_for_bit() {
         let c = YanSchaefer::new(ControlShape::new(v, f).unwrap(), beta, Weighting::Unit).unwrap();
         assert_rows_equal_single(&c, &pts, &format!("open 5D cross-polytope, beta = {beta}"));
     }
+    let (v, f) = cross_polytope::<7>();
+    let pts = probing_points_nd(&v, &f, &mut rng);
+    let c = YanSchaefer::new(ControlShape::new(v, f).unwrap(), 2.0, Weighting::Unit).unwrap();
+    assert_rows_equal_single(&c, &pts, "7D cross-polytope, beta = 2");
     // 2D shapes outside the 2D fast path (a custom c, or beta = 3) take the generic kernel.
     let (v, f) = graph();
     let pts = probing_points_nd(&v, &f, &mut rng);
