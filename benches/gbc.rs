@@ -10,8 +10,8 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use gbc::batch::{evaluate_batch, par_evaluate_batch};
 use gbc::{
-    shapes, BarycentricCoordinates, ControlShape, MeanValue2d, Point, Weighting, Workspace,
-    YanSchaefer,
+    shapes, BarycentricCoordinates, ControlShape, FloaterHormannKos, MeanValue2d, Point, Weighting,
+    Workspace, YanSchaefer,
 };
 use std::f64::consts::PI;
 use std::time::Duration;
@@ -167,8 +167,17 @@ fn bench_2d(c: &mut Criterion) {
             }
             let ys = YanSchaefer::new(shape, 2.0, Weighting::ridge_distance(1.0)).unwrap();
             run(c, "2d/ys_cr_beta2", name.clone(), &ys, &pts);
-            let mv = MeanValue2d::new(v).unwrap();
-            run(c, "2d/mean_value", name, &mv, &pts);
+            let mv = MeanValue2d::new(v.clone()).unwrap();
+            run(c, "2d/mean_value", name.clone(), &mv, &pts);
+            if !star && (n == 32 || n == 512) {
+                // Beyond the fixed workloads: Wachspress coordinates (defined inside, with poles
+                // outside the polygon; the points that hit a pole are left out).
+                let inside: Vec<Point<f64, 2>> =
+                    pts.iter().copied().filter(|p| p.norm() < 0.95).collect();
+                let wp = FloaterHormannKos::wachspress(v).unwrap();
+                run(c, "2d/wachspress_inside", name.clone(), &wp, &inside);
+                run_one_by_one(c, "2d/wachspress_inside", name, &wp, &inside);
+            }
         }
     }
 }

@@ -101,7 +101,8 @@ pub trait BarycentricCoordinates<T: Real, const N: usize> {
     /// n]` for `points[i]`, with `n` the [`vertex_count`](Self::vertex_count). The values are
     /// those of [`evaluate`](Self::evaluate) at each point, bit for bit. Every function of
     /// [`crate::batch`] goes through it; constructions with a kernel for several points at a
-    /// time override it ([`crate::YanSchaefer`], [`crate::MeanValue2d`]).
+    /// time override it ([`crate::YanSchaefer`], [`crate::MeanValue2d`],
+    /// [`crate::FloaterHormannKos`]).
     ///
     /// Fails with [`EvalError::BufferLength`] if `out.len() != points.len() * n`, or with the
     /// first failing point's error (the rows before it are filled).

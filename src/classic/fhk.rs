@@ -3,6 +3,7 @@
 use super::{check_polygon, cross2, normalize, rescale, segment_coordinates};
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
+use crate::lanes::{self, BlockKernel, Lanes, LANES};
 use crate::shape::power_of_two_scale;
 use crate::{cast, Point, Real};
 
@@ -97,6 +98,20 @@ impl<T: Real> FloaterHormannKos<T> {
         self.alpha
     }
 
+    /// Replaces each distance `r` by `c = r^alpha` (exactly 1 for Wachspress). The test on
+    /// `alpha` is outside the loop: inside, the compiler may evaluate `powf` for both branches.
+    #[inline(always)]
+    fn weights_from_distances<'a>(&self, c: impl Iterator<Item = &'a mut T>)
+    where
+        T: 'a,
+    {
+        if self.alpha == T::zero() {
+            c.for_each(|c| *c = T::one());
+        } else {
+            c.for_each(|c| *c = c.powf(self.alpha));
+        }
+    }
+
     /// Fills the differences; returns the boundary answer if `x` is at a vertex or on an edge.
     fn boundary(&self, diffs: &mut [Point<T, 2>], x: &Point<T, 2>, out: &mut [T]) -> Option<()> {
         let n = self.vertices.len();
@@ -127,17 +142,16 @@ impl<T: Real> FloaterHormannKos<T> {
         None
     }
 
-    /// The homogeneous weights (scaled geometry), into `out`; their sum.
-    fn raw(&self, diffs: &[Point<T, 2>], out: &mut [T]) -> Result<T, EvalError> {
+    /// The homogeneous weights (scaled geometry), into `out`; their sum. `c` is scratch for the
+    /// `c_i = r_i^alpha`.
+    fn raw(&self, diffs: &[Point<T, 2>], c: &mut [T], out: &mut [T]) -> Result<T, EvalError> {
         let n = self.vertices.len();
         let half = cast::<T>(0.5);
-        let c = |i: usize| -> T {
-            if self.alpha == T::zero() {
-                T::one()
-            } else {
-                diffs[i].norm().powf(self.alpha)
-            }
-        };
+        for (c, d) in c.iter_mut().zip(diffs) {
+            *c = d.norm();
+        }
+        self.weights_from_distances(c.iter_mut());
+        let c = |i: usize| c[i];
         let mut total = T::zero();
         for i in 0..n {
             let (p, q) = ((i + n - 1) % n, (i + 1) % n);
@@ -170,12 +184,23 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
         out: &mut [T],
     ) -> Result<(), EvalError> {
         check_query(x, out, self.vertices.len())?;
-        let (diffs, _) = workspace.buffers(self.vertices.len(), 0);
+        let (diffs, c) = workspace.buffers(self.vertices.len(), self.vertices.len());
         if self.boundary(diffs, x, out).is_some() {
             return Ok(());
         }
-        let total = self.raw(diffs, out)?;
+        let total = self.raw(diffs, c, out)?;
         normalize(out, total)
+    }
+
+    /// The coordinates at many points, equal bit for bit to [`evaluate`](Self::evaluate) at
+    /// each, evaluated four at a time.
+    fn evaluate_rows(
+        &self,
+        points: &[Point<T, 2>],
+        workspace: &mut Workspace<T, 2>,
+        out: &mut [T],
+    ) -> Result<(), EvalError> {
+        lanes::evaluate_rows(self, self, points, workspace, out)
     }
 
     /// The weights `w_i` above, in the polygon's units. [`EvalError::OnBoundary`] on an edge or
@@ -187,14 +212,116 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
         out: &mut [T],
     ) -> Result<T, EvalError> {
         check_query(x, out, self.vertices.len())?;
-        let (diffs, _) = workspace.buffers(self.vertices.len(), 0);
+        let (diffs, c) = workspace.buffers(self.vertices.len(), self.vertices.len());
         if self.boundary(diffs, x, out).is_some() {
             let facet = out.iter().position(|o| *o != T::zero()).unwrap_or(0);
             return Err(EvalError::OnBoundary { facet });
         }
-        self.raw(diffs, out)?;
+        self.raw(diffs, c, out)?;
         // Undo the scaling: c ~ L^alpha, numerator ~ L^2, denominator ~ L^4.
         let unit = (T::one() / self.inv_scale).powf(self.alpha - cast::<T>(2.0));
         Ok(rescale(out, unit))
     }
+}
+
+/// [`FloaterHormannKos::boundary`], [`FloaterHormannKos::raw`] and the normalization for
+/// [`LANES`] points at once, with the same operations in the same order in every lane; lanes at
+/// a vertex, on an edge, at a pole or not finite are handed back.
+impl<T: Real> BlockKernel<T, 2> for FloaterHormannKos<T> {
+    fn block_scratch_len(&self) -> usize {
+        4 * self.vertices.len()
+    }
+
+    #[inline(always)]
+    fn evaluate_block(
+        &self,
+        x: &[Point<T, 2>; LANES],
+        rows: [&mut [T]; LANES],
+        scratch: &mut [[T; LANES]],
+    ) -> u32 {
+        let n = self.vertices.len();
+        let mut redo = 0u32;
+        for (i, (p, row)) in x.iter().zip(&rows).enumerate() {
+            if p.iter().any(|c| !c.is_finite()) || row.len() != n {
+                redo |= 1 << i;
+            }
+        }
+        if redo == (1 << LANES) - 1 || scratch.len() != self.block_scratch_len() || n < 3 {
+            return (1 << LANES) - 1;
+        }
+        let (dx, rest) = scratch.split_at_mut(n);
+        let (dy, rest) = rest.split_at_mut(n);
+        let (c, weights) = rest.split_at_mut(n);
+        let mut boundary = [false; LANES];
+        for (((v, dx), dy), c) in self
+            .vertices
+            .iter()
+            .zip(dx.iter_mut())
+            .zip(dy.iter_mut())
+            .zip(c.iter_mut())
+        {
+            let u = Lanes(std::array::from_fn(|i| (x[i][0] - v[0]) * self.inv_scale));
+            let w = Lanes(std::array::from_fn(|i| (x[i][1] - v[1]) * self.inv_scale));
+            let r = (u * u + w * w).sqrt();
+            for (b, (u, w)) in boundary.iter_mut().zip(u.0.iter().zip(w.0)) {
+                *b |= *u == T::zero() && w == T::zero();
+            }
+            (*dx, *dy, *c) = (u.0, w.0, r.0);
+        }
+        // On an edge (as `boundary`): the edge's barycentric coordinates, by the one-point path.
+        // `c` holds the distances |X - P_k| for now.
+        let eps2 = Lanes::splat(T::default_epsilon() * T::default_epsilon());
+        for i in 0..n {
+            let j = if i + 1 < n { i + 1 } else { 0 };
+            let a2 = cross(dx, dy, i, j);
+            let tol = eps2 * Lanes(c[i]) * Lanes(c[j]);
+            let dot = Lanes(dx[i]) * Lanes(dx[j]) + Lanes(dy[i]) * Lanes(dy[j]);
+            for (k, b) in boundary.iter_mut().enumerate() {
+                *b |= a2.0[k].abs() <= tol.0[k] && dot.0[k] < T::zero();
+            }
+        }
+        self.weights_from_distances(c.iter_mut().flatten());
+        let (dx, dy, c) = (&*dx, &*dy, &*c);
+        let half = Lanes::splat(cast::<T>(0.5));
+        let mut total = Lanes::splat(T::zero());
+        let mut pole = [false; LANES];
+        for (i, w) in weights.iter_mut().enumerate() {
+            let p = if i == 0 { n - 1 } else { i - 1 };
+            let q = if i + 1 < n { i + 1 } else { 0 };
+            let a_prev = half * cross(dx, dy, p, i);
+            let a_here = half * cross(dx, dy, i, q);
+            // e = P_{i+1} - P_{i-1} = d_p - d_q; B_i = cross(d_p, e) / 2.
+            let (ex, ey) = (Lanes(dx[p]) - Lanes(dx[q]), Lanes(dy[p]) - Lanes(dy[q]));
+            let b = half * (Lanes(dx[p]) * ey - Lanes(dy[p]) * ex);
+            let den = a_prev * a_here;
+            for (k, pole) in pole.iter_mut().enumerate() {
+                *pole |= den.0[k] == T::zero();
+            }
+            let weight = (Lanes(c[q]) * a_prev + Lanes(c[i]) * b + Lanes(c[p]) * a_here) / den;
+            *w = weight.0;
+            total = total + weight;
+        }
+        // Normalize, as `normalize` does.
+        let usable = std::array::from_fn(|i| {
+            let total = total.0[i];
+            redo & (1 << i) == 0
+                && !boundary[i]
+                && !pole[i]
+                && total != T::zero()
+                && total.is_finite()
+        });
+        redo | lanes::write_rows(rows, weights, total, usable, |w, inv, total| {
+            if inv.is_finite() {
+                w * inv
+            } else {
+                w / total
+            }
+        })
+    }
+}
+
+/// `(X - P_a) x (X - P_b)` per lane, as `cross2`.
+#[inline(always)]
+fn cross<T: Real>(dx: &[[T; LANES]], dy: &[[T; LANES]], a: usize, b: usize) -> Lanes<T> {
+    Lanes(dx[a]) * Lanes(dy[b]) - Lanes(dy[a]) * Lanes(dx[b])
 }

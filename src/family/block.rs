@@ -223,7 +223,7 @@ mod tests {
     use crate::lanes::{BlockKernel, LANES};
     use crate::{shapes, ControlShape, Point, Weighting, YanSchaefer};
 
-    /// Runs `kernel` on four ordinary points (off the boundary) and returns the lanes it hands
+    /// Runs `kernel` on four ordinary points (off the boundary and the poles) and returns the lanes it hands
     /// back: none, or the block kernels would silently do nothing (and batches lose their
     /// speed, not their results).
     fn handed_back<const N: usize>(
@@ -262,5 +262,10 @@ mod tests {
         assert_eq!(handed_back(&sphere, 42, x3.map(Point::from)), 0);
         let mean_value = crate::MeanValue2d::new(shapes::regular_polygon(12, 1.0)).unwrap();
         assert_eq!(handed_back(&mean_value, 12, x2), 0);
+        for alpha in [0.0, 1.0, 2.0] {
+            let fhk = crate::FloaterHormannKos::new(shapes::regular_polygon(12, 1.0), alpha);
+            let x_inside = [[0.1, 0.2], [-0.3, 0.05], [0.5, -0.5], [0.0, -0.6]].map(Point::from);
+            assert_eq!(handed_back(&fhk.unwrap(), 12, x_inside), 0);
+        }
     }
 }

@@ -392,3 +392,16 @@ fn planar_block_kernel_rows_equal_single_points_bit_for_bit() {
         }
     }
 }
+
+#[test]
+fn floater_hormann_kos_block_kernel_rows_equal_single_points_bit_for_bit() {
+    let mut rng = Rng(53);
+    for n in [3, 4, 7, 16] {
+        let v = regular_polygon(n, 1.0);
+        let pts = probing_points(&v, &mut rng);
+        for alpha in [0.0, 1.0, 2.0, 0.7] {
+            let c = gbc::FloaterHormannKos::new(v.clone(), alpha).unwrap();
+            assert_rows_equal_single(&c, &pts, &format!("FHK, n = {n}, alpha = {alpha}"));
+        }
+    }
+}
