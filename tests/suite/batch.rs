@@ -405,3 +405,18 @@ fn floater_hormann_kos_block_kernel_rows_equal_single_points_bit_for_bit() {
         }
     }
 }
+
+#[test]
+fn streaming_stops_at_the_first_failing_point_after_sinking_the_rows_before_it() {
+    let c = YanSchaefer::standard(ControlShape::polygon(star_polygon(8)).unwrap()).unwrap();
+    let mut rng = Rng(61);
+    let mut pts: Vec<Point<f64, 2>> = (0..40).map(|_| rng.point::<2>(1.2)).collect();
+    pts[21][0] = f64::INFINITY;
+    let mut seen = Vec::new();
+    let result = for_each_row(&c, pts.iter().copied(), |i, row| {
+        assert_eq!(row, &eval(&c, pts[i])[..]);
+        seen.push(i);
+    });
+    assert_eq!(result, Err(EvalError::NonFinitePoint { axis: 0 }));
+    assert_eq!(seen, (0..21).collect::<Vec<_>>());
+}
