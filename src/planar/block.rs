@@ -1,16 +1,18 @@
-//! The ring kernel for [`LANES`] query points at once, in one fused pass over the vertices.
+//! The 2D kernels for [`LANES`] query points at once: the closed polygon's in one fused pass
+//! over the vertices, and any other 2D shape's ([`Planar`]) pass by pass.
 //!
 //! [`Ring::evaluate`] runs one point through several vectorized passes over per-vertex arrays;
-//! here each vertex's data is loaded once and applied to `LANES` points held side by side (the
-//! lanes of one SIMD register after vectorization), and every intermediate value — vertex
-//! distances, `1 / d` and `A2` of the segment, the corner weight and its three contributions —
-//! lives in registers, carried from one vertex to the next. Nothing is written but the
-//! unnormalized coordinates, which a second pass scales by `1 / W`.
+//! the ring kernel loads each vertex's data once and applies it to `LANES` points held side by
+//! side (the lanes of one SIMD register after vectorization), and every intermediate value —
+//! vertex distances, `1 / d` and `A2` of the segment, the corner weight and its three
+//! contributions — lives in registers, carried from one vertex to the next. Nothing is written
+//! but the unnormalized coordinates, which a second pass scales by `1 / W`.
 //!
-//! Every lane performs exactly the operations of [`Ring::evaluate`], in the same order
-//! (including the four partial sums of `W`), so the rows are equal bit for bit to one-point
-//! evaluations. A lane that needs anything else (a point on or next to the boundary, weights out
-//! of range, a non-finite point) is reported to the caller, who evaluates that point alone.
+//! Every lane performs exactly the operations of the one-point path, in the same order
+//! (including the four partial sums of `W` in the ring), so the rows are equal bit for bit to
+//! one-point evaluations. A lane that needs anything else (a point on or next to the boundary,
+//! weights out of range, a non-finite point) is reported to the caller, who evaluates that point
+//! alone.
 
 use super::{Planar, PlanarWeight, Ring};
 use crate::lanes::{self, BlockKernel, Lanes, LANES};
