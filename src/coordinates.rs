@@ -73,6 +73,27 @@ pub(crate) fn rows_fit(vertices: usize, points: usize, len: usize) -> Result<boo
     Ok(vertices > 0)
 }
 
+/// [`BarycentricCoordinates::evaluate_rows`] one point at a time.
+pub(crate) fn evaluate_each<T, const N: usize, C>(
+    coords: &C,
+    points: &[Point<T, N>],
+    workspace: &mut Workspace<T, N>,
+    out: &mut [T],
+) -> Result<(), EvalError>
+where
+    T: Real,
+    C: BarycentricCoordinates<T, N> + ?Sized,
+{
+    let n = coords.vertex_count();
+    if !rows_fit(n, points.len(), out.len())? {
+        return Ok(());
+    }
+    for (x, row) in points.iter().zip(out.chunks_exact_mut(n)) {
+        coords.evaluate(x, workspace, row)?;
+    }
+    Ok(())
+}
+
 /// Generalized barycentric coordinates over a control shape: one function `lambda_v(x)` per
 /// vertex `v`, with partition of unity (`sum lambda_v = 1`) and linear precision
 /// (`sum lambda_v P_v = x`).
@@ -112,14 +133,7 @@ pub trait BarycentricCoordinates<T: Real, const N: usize> {
         workspace: &mut Workspace<T, N>,
         out: &mut [T],
     ) -> Result<(), EvalError> {
-        let n = self.vertex_count();
-        if !rows_fit(n, points.len(), out.len())? {
-            return Ok(());
-        }
-        for (x, row) in points.iter().zip(out.chunks_exact_mut(n)) {
-            self.evaluate(x, workspace, row)?;
-        }
-        Ok(())
+        evaluate_each(self, points, workspace, out)
     }
 
     /// The homogeneous weights `w_v(x)` (with `lambda_v = w_v / W`) written into `out`; returns

@@ -110,6 +110,18 @@ lanewise!(Sub, sub, -);
 lanewise!(Mul, mul, *);
 lanewise!(Div, div, /);
 
+/// Whether four `f64` lanes fit one SIMD register here (AVX2 on x86-64, detected at run time).
+pub(crate) fn wide_simd() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 /// A kernel that evaluates [`LANES`] points at once.
 pub(crate) trait BlockKernel<T: Real, const N: usize> {
     /// The scratch [`BlockKernel::evaluate_block`] needs, in lanes.

@@ -31,7 +31,7 @@
 
 mod block;
 
-use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
+use crate::coordinates::{check_query, evaluate_each, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
 use crate::lanes;
 use crate::planar::{CornerInput, Planar, PlanarResult, PlanarWeight, Ring};
@@ -788,7 +788,11 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
         out: &mut [T],
     ) -> Result<(), EvalError> {
         match (&self.ring, &self.planar) {
-            (Some(ring), _) => lanes::evaluate_rows(self, ring, points, workspace, out),
+            (Some(ring), _) if ring.block_pays() => {
+                lanes::evaluate_rows(self, ring, points, workspace, out)
+            }
+            // The one-point ring path, vectorized over the vertices, is as fast (measured).
+            (Some(_), _) => evaluate_each(self, points, workspace, out),
             (None, Some(planar)) => lanes::evaluate_rows(self, planar, points, workspace, out),
             (None, None) => lanes::evaluate_rows(self, self, points, workspace, out),
         }

@@ -57,6 +57,18 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for Ring<T> {
 }
 
 impl<T: Real> Ring<T> {
+    /// Whether the block kernel beats the one-point path, which vectorizes over the vertices
+    /// (measured on an AVX2 machine): in `f64` when AVX2 is there (four lanes in one register;
+    /// with two-lane SIMD the one-point path is faster), in `f32` (whose four lanes fill only
+    /// half an AVX2 register) up to about 100 vertices.
+    pub(crate) fn block_pays(&self) -> bool {
+        if std::mem::size_of::<T>() >= 8 {
+            lanes::wide_simd()
+        } else {
+            self.px.len() < 96
+        }
+    }
+
     /// The block kernel for beta = 2 (`SQUARED`) or 1 and `c = r^POWER`.
     #[inline(always)]
     fn block<const SQUARED: bool, const POWER: u8>(
