@@ -104,18 +104,28 @@ fn random_closed_4d() -> (Vec<Point<f64, 4>>, Vec<[usize; 4]>) {
     (v, f)
 }
 
+/// A benchmark group with the settings every workload shares, counting points.
+fn group<'a>(
+    c: &'a mut Criterion,
+    name: &str,
+    points: usize,
+) -> criterion::BenchmarkGroup<'a, criterion::measurement::WallTime> {
+    let mut g = c.benchmark_group(name);
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(2))
+        .throughput(Throughput::Elements(points as u64));
+    g
+}
+
 fn run<const N: usize, C: BarycentricCoordinates<f64, N> + Sync>(
     c: &mut Criterion,
-    group: &str,
+    name: &str,
     id: String,
     coords: &C,
     pts: &[Point<f64, N>],
 ) {
-    let mut g = c.benchmark_group(group);
-    g.sample_size(10)
-        .warm_up_time(Duration::from_millis(300))
-        .measurement_time(Duration::from_secs(2))
-        .throughput(Throughput::Elements(pts.len() as u64));
+    let mut g = group(c, name, pts.len());
     let mut out = vec![0.0; pts.len() * coords.vertex_count()];
     g.bench_function(BenchmarkId::new("sequential", &id), |b| {
         b.iter(|| evaluate_batch(coords, pts, &mut out).unwrap())
@@ -130,16 +140,12 @@ fn run<const N: usize, C: BarycentricCoordinates<f64, N> + Sync>(
 /// functions costs).
 fn run_one_by_one<const N: usize, C: BarycentricCoordinates<f64, N>>(
     c: &mut Criterion,
-    group: &str,
+    name: &str,
     id: String,
     coords: &C,
     pts: &[Point<f64, N>],
 ) {
-    let mut g = c.benchmark_group(group);
-    g.sample_size(10)
-        .warm_up_time(Duration::from_millis(300))
-        .measurement_time(Duration::from_secs(2))
-        .throughput(Throughput::Elements(pts.len() as u64));
+    let mut g = group(c, name, pts.len());
     let n = coords.vertex_count();
     let mut out = vec![0.0; pts.len() * n];
     let mut ws = Workspace::new();
