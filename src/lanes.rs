@@ -182,6 +182,23 @@ where
     Ok(())
 }
 
+/// The lanes a block kernel cannot take from the start: a point with a non-finite coordinate
+/// (the one-point path reports it), or a row that is not `n` long.
+#[inline(always)]
+pub(crate) fn unusable_lanes<T: Real, const N: usize>(
+    x: &[Point<T, N>; LANES],
+    rows: &[&mut [T]; LANES],
+    n: usize,
+) -> u32 {
+    let mut mask = 0;
+    for (i, (p, row)) in x.iter().zip(rows).enumerate() {
+        if p.iter().any(|c| !c.is_finite()) || row.len() != n {
+            mask |= 1 << i;
+        }
+    }
+    mask
+}
+
 /// The last step of a block kernel: row `i` becomes lane `i` of `acc` (one value per vertex)
 /// scaled by `scale(value, 1 / W_i, W_i)`, for every lane that is `usable`; returns the bit mask
 /// of the other lanes and of those where a coordinate is not finite.

@@ -1,6 +1,6 @@
 //! The Floater–Hormann–Kós family (Section 3 of the paper).
 
-use super::{check_polygon, cross2, normalize, rescale, segment_coordinates};
+use super::{check_polygon, cross2, normalize, polygon_offsets, rescale, segment_coordinates};
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
 use crate::lanes::{self, BlockKernel, Lanes, LANES};
@@ -240,34 +240,20 @@ impl<T: Real> BlockKernel<T, 2> for FloaterHormannKos<T> {
         scratch: &mut [[T; LANES]],
     ) -> u32 {
         let n = self.vertices.len();
-        let mut redo = 0u32;
-        for (i, (p, row)) in x.iter().zip(&rows).enumerate() {
-            if p.iter().any(|c| !c.is_finite()) || row.len() != n {
-                redo |= 1 << i;
-            }
-        }
+        let redo = lanes::unusable_lanes(x, &rows, n);
         if redo == (1 << LANES) - 1 || scratch.len() != self.block_scratch_len() || n < 3 {
             return (1 << LANES) - 1;
         }
         let (dx, rest) = scratch.split_at_mut(n);
         let (dy, rest) = rest.split_at_mut(n);
         let (c, weights) = rest.split_at_mut(n);
-        let mut boundary = [false; LANES];
-        for (((v, dx), dy), c) in self
-            .vertices
-            .iter()
-            .zip(dx.iter_mut())
-            .zip(dy.iter_mut())
-            .zip(c.iter_mut())
-        {
-            let u = Lanes(std::array::from_fn(|i| (x[i][0] - v[0]) * self.inv_scale));
-            let w = Lanes(std::array::from_fn(|i| (x[i][1] - v[1]) * self.inv_scale));
-            let r = (u * u + w * w).sqrt();
-            for (b, (u, w)) in boundary.iter_mut().zip(u.0.iter().zip(w.0)) {
-                *b |= *u == T::zero() && w == T::zero();
-            }
-            (*dx, *dy, *c) = (u.0, w.0, r.0);
-        }
+        // (A zero distance flags the lanes at a vertex, and a few more where it underflows.)
+        let (_, mut boundary) = polygon_offsets(
+            &self.vertices,
+            self.inv_scale,
+            x,
+            (&mut *dx, &mut *dy, &mut *c),
+        );
         // On an edge (as `boundary`): the edge's barycentric coordinates, by the one-point path.
         // `c` holds the distances |X - P_k| for now.
         let eps2 = Lanes::splat(T::default_epsilon() * T::default_epsilon());

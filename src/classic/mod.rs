@@ -16,6 +16,7 @@ pub use mvc2d::MeanValue2d;
 pub use mvc3d::MeanValue3d;
 
 use crate::error::{EvalError, ShapeError};
+use crate::lanes::{Lanes, LANES};
 use crate::{Point, Real};
 
 /// Checks a closed polygon's vertices: at least three, finite, no zero-length edge.
@@ -85,4 +86,41 @@ pub(crate) fn rescale<T: Real>(out: &mut [T], unit: T) -> T {
         total += *o;
     }
     total
+}
+
+/// Per-vertex `x`, `y` components of `X - P_k` and its length, per lane (output).
+pub(crate) type OffsetsMut<'a, T> = (
+    &'a mut [[T; LANES]],
+    &'a mut [[T; LANES]],
+    &'a mut [[T; LANES]],
+);
+
+/// The block kernels' first pass over a polygon: `X - P_k` (scaled by `inv_scale`) and
+/// `|X - P_k|` for each lane's point, as the one-point paths compute them. Returns the smallest
+/// distance and the lanes at a vertex (a distance of zero).
+#[inline(always)]
+pub(crate) fn polygon_offsets<T: Real>(
+    vertices: &[Point<T, 2>],
+    inv_scale: T,
+    x: &[Point<T, 2>; LANES],
+    (dx, dy, radii): OffsetsMut<'_, T>,
+) -> (Lanes<T>, [bool; LANES]) {
+    let mut rmin = Lanes::splat(T::max_value().unwrap_or(T::one()));
+    let mut at_vertex = [false; LANES];
+    for (((v, dx), dy), r) in vertices
+        .iter()
+        .zip(dx.iter_mut())
+        .zip(dy.iter_mut())
+        .zip(radii.iter_mut())
+    {
+        let u = Lanes(std::array::from_fn(|i| (x[i][0] - v[0]) * inv_scale));
+        let w = Lanes(std::array::from_fn(|i| (x[i][1] - v[1]) * inv_scale));
+        let len = (u * u + w * w).sqrt();
+        rmin = rmin.min(len);
+        for (a, l) in at_vertex.iter_mut().zip(len.0) {
+            *a |= l == T::zero();
+        }
+        (*dx, *dy, *r) = (u.0, w.0, len.0);
+    }
+    (rmin, at_vertex)
 }

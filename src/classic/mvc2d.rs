@@ -1,6 +1,6 @@
 //! Mean value coordinates for polygons (Floater 2003; Hormann & Floater 2006).
 
-use super::{check_polygon, cross2, normalize, rescale, segment_coordinates};
+use super::{check_polygon, cross2, normalize, polygon_offsets, rescale, segment_coordinates};
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
 use crate::lanes::{self, BlockKernel, Lanes, LANES};
@@ -175,36 +175,19 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
         scratch: &mut [[T; LANES]],
     ) -> u32 {
         let n = self.vertices.len();
-        let mut redo = 0u32;
-        for (i, (p, row)) in x.iter().zip(&rows).enumerate() {
-            if p.iter().any(|c| !c.is_finite()) || row.len() != n {
-                redo |= 1 << i;
-            }
-        }
+        let redo = lanes::unusable_lanes(x, &rows, n);
         if redo == (1 << LANES) - 1 || scratch.len() != self.block_scratch_len() || n < 3 {
             return (1 << LANES) - 1;
         }
         let (dx, rest) = scratch.split_at_mut(n);
         let (dy, rest) = rest.split_at_mut(n);
         let (radii, weights) = rest.split_at_mut(n);
-        let mut rmin = Lanes::splat(T::max_value().unwrap_or(T::one()));
-        let mut at_vertex = [false; LANES];
-        for (((v, dx), dy), r) in self
-            .vertices
-            .iter()
-            .zip(dx.iter_mut())
-            .zip(dy.iter_mut())
-            .zip(radii.iter_mut())
-        {
-            let u = Lanes(std::array::from_fn(|i| (x[i][0] - v[0]) * self.inv_scale));
-            let w = Lanes(std::array::from_fn(|i| (x[i][1] - v[1]) * self.inv_scale));
-            let len = (u * u + w * w).sqrt();
-            rmin = rmin.min(len);
-            for (a, l) in at_vertex.iter_mut().zip(len.0) {
-                *a |= l == T::zero();
-            }
-            (*dx, *dy, *r) = (u.0, w.0, len.0);
-        }
+        let (rmin, at_vertex) = polygon_offsets(
+            &self.vertices,
+            self.inv_scale,
+            x,
+            (&mut *dx, &mut *dy, &mut *radii),
+        );
         let eps2 = Lanes::splat(T::default_epsilon() * T::default_epsilon());
         let mut on_edge = [false; LANES];
         let at = Offsets {

@@ -44,12 +44,7 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
     ) -> u32 {
         let nv = self.shape.vertices().len();
         let (nr, nf) = (self.ridges.len(), self.facets.len());
-        let mut redo = 0u32;
-        for (i, (p, row)) in x.iter().zip(&rows).enumerate() {
-            if p.iter().any(|c| !c.is_finite()) || row.len() != nv {
-                redo |= 1 << i;
-            }
-        }
+        let mut redo = lanes::unusable_lanes(x, &rows, nv);
         if redo == (1 << LANES) - 1 || scratch.len() != self.block_scratch_len() {
             return (1 << LANES) - 1;
         }
