@@ -1,5 +1,5 @@
-//! Partition of unity, linear precision and W > 0 at random points, on random perturbations of
-//! every topology, in 2D to 5D (proptest).
+//! Partition of unity, linear precision, W > 0, and batches equal to one-point evaluation, at
+//! random points, on random perturbations of every topology, in 2D to 5D (proptest).
 
 use super::common::*;
 use gbc::{BarycentricCoordinates, ControlShape, Point, Weighting, Workspace, YanSchaefer};
@@ -65,6 +65,29 @@ fn check<const N: usize>(shape: ControlShape<f64, N>, beta: f64, w: usize, x: Po
         Ok(total) => assert!(total > 0.0, "W = {total}"),
         Err(gbc::EvalError::OnBoundary { .. }) => {}
         Err(e) => panic!("{e}"),
+    }
+    // A batch around x (one block of four and a remainder) equals one-point evaluation, bit for
+    // bit; so does the same shape with beta rounded to 1 or 2 (the 2D fast paths).
+    let pts: Vec<Point<f64, N>> = (0..6)
+        .map(|k| x + Point::from_fn(|i, _| 0.01 * ((k * (i + 1)) % 5) as f64))
+        .collect();
+    let round = if beta < 1.5 { 1.0 } else { 2.0 };
+    for c in [
+        coords,
+        YanSchaefer::new(shape, round, weighting(w)).unwrap(),
+    ] {
+        let n = c.vertex_count();
+        let rows = gbc::batch::coordinate_matrix(&c, &pts).unwrap();
+        for (k, p) in pts.iter().enumerate() {
+            let one = c.coordinates(p).unwrap();
+            let row = &rows[k * n..(k + 1) * n];
+            assert!(
+                row.iter()
+                    .zip(&one)
+                    .all(|(a, b)| a.to_bits() == b.to_bits()),
+                "batch != single at {p:?}: {row:?} {one:?}"
+            );
+        }
     }
 }
 
