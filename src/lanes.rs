@@ -5,7 +5,7 @@
 //! Each lane performs exactly the IEEE operations a one-point evaluation performs, so kernels
 //! written with it can give the same results bit for bit.
 
-use crate::coordinates::{rows_fit, BarycentricCoordinates, Workspace};
+use crate::coordinates::{evaluate_each, rows_fit, BarycentricCoordinates, Workspace};
 use crate::error::EvalError;
 use crate::{Point, Real};
 use std::ops::{Add, Div, Mul, Sub};
@@ -173,13 +173,7 @@ where
     });
     workspace.lanes = scratch;
     let done = result?;
-    for (x, row) in points[done..]
-        .iter()
-        .zip(out[done * n..].chunks_exact_mut(n))
-    {
-        coords.evaluate(x, workspace, row)?;
-    }
-    Ok(())
+    evaluate_each(coords, &points[done..], workspace, &mut out[done * n..])
 }
 
 /// The lanes a block kernel cannot take from the start: a point with a non-finite coordinate

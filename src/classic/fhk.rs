@@ -1,6 +1,8 @@
 //! The Floater–Hormann–Kós family (Section 3 of the paper).
 
-use super::{check_polygon, cross2, normalize, polygon_offsets, rescale, segment_coordinates};
+use super::{
+    check_polygon, cross2, normalize, polygon_block, rescale, segment_coordinates, PolygonBlock,
+};
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
 use crate::lanes::{self, BlockKernel, Lanes, LANES};
@@ -240,20 +242,19 @@ impl<T: Real> BlockKernel<T, 2> for FloaterHormannKos<T> {
         scratch: &mut [[T; LANES]],
     ) -> u32 {
         let n = self.vertices.len();
-        let redo = lanes::unusable_lanes(x, &rows, n);
-        if redo == (1 << LANES) - 1 || scratch.len() != self.block_scratch_len() || n < 3 {
-            return (1 << LANES) - 1;
-        }
-        let (dx, rest) = scratch.split_at_mut(n);
-        let (dy, rest) = rest.split_at_mut(n);
-        let (c, weights) = rest.split_at_mut(n);
         // (A zero distance flags the lanes at a vertex, and a few more where it underflows.)
-        let (_, mut boundary) = polygon_offsets(
-            &self.vertices,
-            self.inv_scale,
-            x,
-            (&mut *dx, &mut *dy, &mut *c),
-        );
+        let PolygonBlock {
+            redo,
+            dx,
+            dy,
+            radii: c,
+            rest: weights,
+            at_vertex: mut boundary,
+            ..
+        } = match polygon_block(&self.vertices, self.inv_scale, x, &rows, scratch) {
+            Ok(block) => block,
+            Err(all) => return all,
+        };
         // On an edge (as `boundary`): the edge's barycentric coordinates, by the one-point path.
         // `c` holds the distances |X - P_k| for now.
         let eps2 = Lanes::splat(T::default_epsilon() * T::default_epsilon());
@@ -267,7 +268,7 @@ impl<T: Real> BlockKernel<T, 2> for FloaterHormannKos<T> {
             }
         }
         self.weights_from_distances(c.iter_mut().flatten());
-        let (dx, dy, c) = (&*dx, &*dy, &*c);
+        let c = &*c;
         let half = Lanes::splat(cast::<T>(0.5));
         let mut total = Lanes::splat(T::zero());
         let mut pole = [false; LANES];

@@ -16,7 +16,7 @@ pub use mvc2d::MeanValue2d;
 pub use mvc3d::MeanValue3d;
 
 use crate::error::{EvalError, ShapeError};
-use crate::lanes::{Lanes, LANES};
+use crate::lanes::{self, Lanes, LANES};
 use crate::{Point, Real};
 
 /// Checks a closed polygon's vertices: at least three, finite, no zero-length edge.
@@ -88,23 +88,38 @@ pub(crate) fn rescale<T: Real>(out: &mut [T], unit: T) -> T {
     total
 }
 
-/// Per-vertex `x`, `y` components of `X - P_k` and its length, per lane (output).
-pub(crate) type OffsetsMut<'a, T> = (
-    &'a mut [[T; LANES]],
-    &'a mut [[T; LANES]],
-    &'a mut [[T; LANES]],
-);
+/// What a polygon's block kernel starts from: per vertex `X - P_k` (scaled) and `|X - P_k|` for
+/// each lane's point, computed as the one-point paths compute them, `n` lanes of scratch for the
+/// rest, the smallest distance, the lanes at a vertex (a distance of zero) and the lanes that
+/// cannot be taken at all ([`lanes::unusable_lanes`]).
+pub(crate) struct PolygonBlock<'a, T> {
+    pub redo: u32,
+    pub dx: &'a [[T; LANES]],
+    pub dy: &'a [[T; LANES]],
+    pub radii: &'a mut [[T; LANES]],
+    pub rest: &'a mut [[T; LANES]],
+    pub rmin: Lanes<T>,
+    pub at_vertex: [bool; LANES],
+}
 
-/// The block kernels' first pass over a polygon: `X - P_k` (scaled by `inv_scale`) and
-/// `|X - P_k|` for each lane's point, as the one-point paths compute them. Returns the smallest
-/// distance and the lanes at a vertex (a distance of zero).
+/// The first pass of a polygon's block kernel over `scratch` (`4 n` lanes); `Err` with every
+/// lane when there is nothing the kernel can do.
 #[inline(always)]
-pub(crate) fn polygon_offsets<T: Real>(
+pub(crate) fn polygon_block<'a, T: Real>(
     vertices: &[Point<T, 2>],
     inv_scale: T,
     x: &[Point<T, 2>; LANES],
-    (dx, dy, radii): OffsetsMut<'_, T>,
-) -> (Lanes<T>, [bool; LANES]) {
+    rows: &[&mut [T]; LANES],
+    scratch: &'a mut [[T; LANES]],
+) -> Result<PolygonBlock<'a, T>, u32> {
+    let n = vertices.len();
+    let redo = lanes::unusable_lanes(x, rows, n);
+    if redo == (1 << LANES) - 1 || scratch.len() != 4 * n || n < 3 {
+        return Err((1 << LANES) - 1);
+    }
+    let (dx, rest) = scratch.split_at_mut(n);
+    let (dy, rest) = rest.split_at_mut(n);
+    let (radii, rest) = rest.split_at_mut(n);
     let mut rmin = Lanes::splat(T::max_value().unwrap_or(T::one()));
     let mut at_vertex = [false; LANES];
     for (((v, dx), dy), r) in vertices
@@ -122,5 +137,13 @@ pub(crate) fn polygon_offsets<T: Real>(
         }
         (*dx, *dy, *r) = (u.0, w.0, len.0);
     }
-    (rmin, at_vertex)
+    Ok(PolygonBlock {
+        redo,
+        dx,
+        dy,
+        radii,
+        rest,
+        rmin,
+        at_vertex,
+    })
 }

@@ -1,6 +1,8 @@
 //! Mean value coordinates for polygons (Floater 2003; Hormann & Floater 2006).
 
-use super::{check_polygon, cross2, normalize, polygon_offsets, rescale, segment_coordinates};
+use super::{
+    check_polygon, cross2, normalize, polygon_block, rescale, segment_coordinates, PolygonBlock,
+};
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
 use crate::lanes::{self, BlockKernel, Lanes, LANES};
@@ -175,24 +177,23 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
         scratch: &mut [[T; LANES]],
     ) -> u32 {
         let n = self.vertices.len();
-        let redo = lanes::unusable_lanes(x, &rows, n);
-        if redo == (1 << LANES) - 1 || scratch.len() != self.block_scratch_len() || n < 3 {
-            return (1 << LANES) - 1;
-        }
-        let (dx, rest) = scratch.split_at_mut(n);
-        let (dy, rest) = rest.split_at_mut(n);
-        let (radii, weights) = rest.split_at_mut(n);
-        let (rmin, at_vertex) = polygon_offsets(
-            &self.vertices,
-            self.inv_scale,
-            x,
-            (&mut *dx, &mut *dy, &mut *radii),
-        );
+        let PolygonBlock {
+            redo,
+            dx,
+            dy,
+            radii,
+            rest: weights,
+            rmin,
+            at_vertex,
+        } = match polygon_block(&self.vertices, self.inv_scale, x, &rows, scratch) {
+            Ok(block) => block,
+            Err(all) => return all,
+        };
         let eps2 = Lanes::splat(T::default_epsilon() * T::default_epsilon());
         let mut on_edge = [false; LANES];
         let at = Offsets {
-            dx: &*dx,
-            dy: &*dy,
+            dx,
+            dy,
             radii: &*radii,
         };
         let last = at.half_tan(&self.edges[n - 1], (n - 1, 0), eps2, &mut on_edge);
