@@ -51,7 +51,7 @@ where
 {
     // Points are evaluated in small blocks (so kernels for several points at a time apply);
     // the sink still sees every row in order, and the rows before a failing point.
-    const BLOCK: usize = 16;
+    const BLOCK: usize = crate::tolerance::STREAM_BLOCK;
     let n = coords.vertex_count();
     let mut ws = Workspace::new();
     let mut block: Vec<Point<T, N>> = Vec::with_capacity(BLOCK);
@@ -100,9 +100,11 @@ where
     if !crate::coordinates::rows_fit(n, points.len(), out.len())? {
         return Ok(());
     }
-    // Blocks of rows share a workspace: about eight blocks per thread, so scheduling costs
-    // nothing next to the work and the threads stay balanced.
-    let block = (points.len() / (rayon::current_num_threads() * 8)).clamp(64, 4096);
+    // Blocks of rows share a workspace: a few blocks per thread, so scheduling costs nothing
+    // next to the work and the threads stay balanced.
+    use crate::tolerance::{PARALLEL_BLOCKS_PER_THREAD, PARALLEL_MAX_BLOCK, PARALLEL_MIN_BLOCK};
+    let block = (points.len() / (rayon::current_num_threads() * PARALLEL_BLOCKS_PER_THREAD))
+        .clamp(PARALLEL_MIN_BLOCK, PARALLEL_MAX_BLOCK);
     points
         .par_chunks(block)
         .zip(out.par_chunks_mut(block * n))

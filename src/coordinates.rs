@@ -1,7 +1,7 @@
 //! The interface shared by every coordinate construction of the crate.
 
 use crate::error::EvalError;
-use crate::lanes::LANES;
+use crate::lanes::Lanes;
 use crate::{Point, Real};
 
 /// Reusable scratch memory for evaluations.
@@ -13,7 +13,7 @@ pub struct Workspace<T: Real, const N: usize> {
     points: Vec<Point<T, N>>,
     scalars: Vec<T>,
     /// Scratch of the kernels that evaluate several points at a time.
-    pub(crate) lanes: Vec<[T; LANES]>,
+    pub(crate) lanes: Vec<Lanes<T>>,
 }
 
 impl<T: Real, const N: usize> Workspace<T, N> {

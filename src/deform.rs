@@ -116,7 +116,7 @@ impl<T: Real> Binding<T> {
         }
         out.par_iter_mut()
             .zip(self.coordinates.par_chunks_exact(self.vertex_count))
-            .with_min_len(256)
+            .with_min_len(crate::tolerance::PARALLEL_MIN_DEFORM)
             .for_each(|(y, row)| *y = Self::combine(row, cage));
         Ok(())
     }

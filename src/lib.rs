@@ -43,11 +43,15 @@ mod coordinates;
 mod deform;
 mod error;
 mod family;
+mod kernel;
 mod lanes;
-mod planar;
+mod located;
+mod num;
+mod power;
 mod shape;
 pub mod shapes;
 pub mod simplex;
+mod tolerance;
 
 pub use classic::{FloaterHormannKos, MeanValue2d, MeanValue3d};
 pub use coordinates::{BarycentricCoordinates, Workspace};

@@ -2,6 +2,7 @@
 
 use crate::error::ShapeError;
 use crate::simplex::{householder, robust_norm};
+use crate::tolerance;
 use crate::{cast, Point, Real};
 use std::collections::{BTreeMap, HashMap};
 
@@ -114,7 +115,7 @@ impl<T: Real, const N: usize> ControlShape<T, N> {
                 .collect();
             let size = edges.iter().fold(T::zero(), |m, e| m.max(robust_norm(e)));
             let qr = householder(&edges);
-            let tol = T::default_epsilon() * cast::<T>(16.0 * N as f64) * size;
+            let tol = tolerance::degenerate_facet::<T>(N) * size;
             if qr.r_diag[..N - 1].iter().any(|r| r.abs() <= tol) {
                 return Err(ShapeError::DegenerateFacet { facet: fi });
             }
@@ -178,7 +179,7 @@ impl<T: Real, const N: usize> ControlShape<T, N> {
                 .collect();
             angled.sort_by(|x, y| x.0.partial_cmp(&y.0).unwrap_or(std::cmp::Ordering::Equal));
             let k = angled.len();
-            let tol = T::default_epsilon() * cast::<T>(64.0);
+            let tol = tolerance::coincident_facets::<T>();
             for i in 0..k {
                 let (t0, f0, _) = angled[i];
                 let (t1, f1, _) = angled[(i + 1) % k];

@@ -1,12 +1,18 @@
 //! The Floater–Hormann–Kós family (Section 3 of the paper).
 
 use super::{
-    check_polygon, cross2, normalize, polygon_block, rescale, segment_coordinates, PolygonBlock,
+    at, check_polygon, cross, dot, edge_coordinates, normalize, normalized, polygon_block,
+    polygon_block_len, polygon_offsets, rescale, Offset, PolygonBlock,
 };
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
-use crate::lanes::{self, BlockKernel, Lanes, LANES};
+use crate::kernel::{self, run_blocks, BlockKernel};
+use crate::lanes::{LaneMask, Lanes, LANES};
+use crate::located::Location;
+use crate::num::{Mask, Num};
+use crate::power::Power;
 use crate::shape::power_of_two_scale;
+use crate::tolerance;
 use crate::{cast, Point, Real};
 
 /// The Floater–Hormann–Kós family of coordinates for a **strictly convex** polygon, with
@@ -29,7 +35,41 @@ use crate::{cast, Point, Real};
 pub struct FloaterHormannKos<T: Real> {
     vertices: Vec<Point<T, 2>>,
     alpha: T,
+    /// `alpha`, classified.
+    power: Power<T>,
     inv_scale: T,
+}
+
+/// The edge from vertex `i` to `j`: whether `X` is on it (within rounding), from the offsets
+/// to its ends: `|A| <= eps^2 r_i r_j` and the ends on opposite sides.
+#[inline(always)]
+fn on_edge<V: Num>(di: Offset<V>, dj: Offset<V>) -> V::Mask {
+    let a2 = cross(di, dj);
+    let tol = V::splat(tolerance::on_facet::<V::Scalar>()) * di.r * dj.r;
+    a2.abs().le(tol) & dot(di, dj).lt(V::zero())
+}
+
+/// The weight `w_i` of vertex `i` from the offsets of its neighbours `p = i - 1`, `q = i + 1`
+/// and the `c` of the three; and whether it is at a pole (`A_{i-1} A_i = 0`).
+#[inline(always)]
+fn weight<V: Num>(
+    (dp, di, dq): (Offset<V>, Offset<V>, Offset<V>),
+    (cp, ci, cq): (V, V, V),
+) -> (V, V::Mask) {
+    let half = V::splat(cast::<V::Scalar>(0.5));
+    let a_prev = half * cross(dp, di);
+    let a_here = half * cross(di, dq);
+    // B_i: area of (P_{i-1}, X, P_{i+1}) = cross(X - P_{i-1}, P_{i+1} - P_{i-1}) / 2, with
+    // P_{i+1} - P_{i-1} = d_p - d_q.
+    let e = Offset {
+        x: dp.x - dq.x,
+        y: dp.y - dq.y,
+        r: V::zero(),
+    };
+    let b = half * cross(dp, e);
+    let den = a_prev * a_here;
+    let w = (cq * a_prev + ci * b + cp * a_here) / den;
+    (w, den.eq(V::zero()))
 }
 
 impl<T: Real> FloaterHormannKos<T> {
@@ -52,8 +92,8 @@ impl<T: Real> FloaterHormannKos<T> {
         for i in 0..n {
             let a = (vertices[(i + n - 1) % n] - vertices[i]) / scale;
             let b = (vertices[(i + 1) % n] - vertices[i]) / scale;
-            let c = cross2(&b, &a);
-            let tol = T::default_epsilon() * cast::<T>(16.0) * a.norm() * b.norm();
+            let c = super::cross2(&b, &a);
+            let tol = tolerance::convex_corner::<T>() * a.norm() * b.norm();
             if c.abs() <= tol || (sign != T::zero() && c.signum() != sign) {
                 return Err(ShapeError::UnsuitableShape {
                     reason: format!("the polygon must be strictly convex; corner {i} is not"),
@@ -62,7 +102,7 @@ impl<T: Real> FloaterHormannKos<T> {
             sign = c.signum();
             turning += c.atan2(-a.dot(&b));
         }
-        if (turning.abs() - T::two_pi()).abs() > cast::<T>(1e-6) {
+        if (turning.abs() - T::two_pi()).abs() > tolerance::winding::<T>() {
             return Err(ShapeError::UnsuitableShape {
                 reason: "the polygon must be strictly convex; it winds more than once".into(),
             });
@@ -70,6 +110,7 @@ impl<T: Real> FloaterHormannKos<T> {
         Ok(Self {
             vertices,
             alpha,
+            power: Power::alpha(alpha),
             inv_scale: T::one() / scale,
         })
     }
@@ -100,76 +141,53 @@ impl<T: Real> FloaterHormannKos<T> {
         self.alpha
     }
 
-    /// Replaces each distance `r` by `c = r^alpha` (exactly 1 for Wachspress). The test on
-    /// `alpha` is outside the loop: inside, the compiler may evaluate `powf` for both branches.
-    #[inline(always)]
-    fn weights_from_distances<'a>(&self, c: impl Iterator<Item = &'a mut T>)
-    where
-        T: 'a,
-    {
-        if self.alpha == T::zero() {
-            c.for_each(|c| *c = T::one());
-        } else {
-            c.for_each(|c| *c = c.powf(self.alpha));
-        }
-    }
-
-    /// Fills the differences; returns the boundary answer if `x` is at a vertex or on an edge.
-    fn boundary(&self, diffs: &mut [Point<T, 2>], x: &Point<T, 2>, out: &mut [T]) -> Option<()> {
+    /// The offsets of `x` (into `offsets`) and where it is: at a vertex or on an edge (the
+    /// boundary coordinates are then in `out`), or off the boundary.
+    fn locate(&self, x: &Point<T, 2>, offsets: &mut [[T; 3]], out: &mut [T]) -> Location {
         let n = self.vertices.len();
-        for (d, v) in diffs.iter_mut().zip(&self.vertices) {
-            *d = (x - v) * self.inv_scale;
-        }
-        if let Some(v) = diffs
-            .iter()
-            .position(|d| d[0] == T::zero() && d[1] == T::zero())
-        {
-            out.iter_mut().for_each(|o| *o = T::zero());
-            out[v] = T::one();
-            return Some(());
+        if let Some(vertex) = polygon_offsets(&self.vertices, self.inv_scale, x, offsets, out) {
+            return vertex;
         }
         for i in 0..n {
             let j = (i + 1) % n;
-            let (da, db) = (&diffs[i], &diffs[j]);
-            let a2 = cross2(da, db);
-            let tol = T::default_epsilon() * T::default_epsilon() * da.norm() * db.norm();
-            if a2.abs() <= tol && da.dot(db) < T::zero() {
-                let (li, lj) = segment_coordinates(da, db);
-                out.iter_mut().for_each(|o| *o = T::zero());
-                out[i] = li;
-                out[j] = lj;
-                return Some(());
+            let (di, dj) = (at(offsets, i), at(offsets, j));
+            if on_edge(di, dj) {
+                return edge_coordinates(out, (i, j), (di, dj));
             }
         }
-        None
+        Location::Off
     }
 
     /// The homogeneous weights (scaled geometry), into `out`; their sum. `c` is scratch for the
     /// `c_i = r_i^alpha`.
-    fn raw(&self, diffs: &[Point<T, 2>], c: &mut [T], out: &mut [T]) -> Result<T, EvalError> {
+    fn raw(&self, offsets: &[[T; 3]], c: &mut [T], out: &mut [T]) -> Result<T, EvalError> {
         let n = self.vertices.len();
-        let half = cast::<T>(0.5);
-        for (c, d) in c.iter_mut().zip(diffs) {
-            *c = d.norm();
+        for (c, o) in c.iter_mut().zip(offsets) {
+            *c = o[2];
         }
-        self.weights_from_distances(c.iter_mut());
-        let c = |i: usize| c[i];
+        self.power.apply_each(c.iter_mut());
         let mut total = T::zero();
         for i in 0..n {
             let (p, q) = ((i + n - 1) % n, (i + 1) % n);
-            let a_prev = half * cross2(&diffs[p], &diffs[i]);
-            let a_here = half * cross2(&diffs[i], &diffs[q]);
-            // B_i: area of (P_{i-1}, X, P_{i+1}) = cross(P_{i+1} - P_{i-1}, X - P_{i-1}) / 2.
-            let e = diffs[p] - diffs[q]; // P_{i+1} - P_{i-1}
-            let b = half * cross2(&diffs[p], &e);
-            let den = a_prev * a_here;
-            if den == T::zero() {
+            let (w, pole) = weight(
+                (at(offsets, p), at(offsets, i), at(offsets, q)),
+                (c[p], c[i], c[q]),
+            );
+            if pole {
                 return Err(EvalError::Undefined);
             }
-            out[i] = (c(q) * a_prev + c(i) * b + c(p) * a_here) / den;
-            total += out[i];
+            out[i] = w;
+            total += w;
         }
         Ok(total)
+    }
+
+    /// Splits the workspace into the offsets (`[x, y, r]` per vertex) and the `c_i`.
+    fn scratch<'a>(&self, workspace: &'a mut Workspace<T, 2>) -> (&'a mut [[T; 3]], &'a mut [T]) {
+        let n = self.vertices.len();
+        let (_, scalars) = workspace.buffers(0, 4 * n);
+        let (offsets, c) = scalars.split_at_mut(3 * n);
+        (offsets.as_chunks_mut::<3>().0, c)
     }
 }
 
@@ -186,11 +204,11 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
         out: &mut [T],
     ) -> Result<(), EvalError> {
         check_query(x, out, self.vertices.len())?;
-        let (diffs, c) = workspace.buffers(self.vertices.len(), self.vertices.len());
-        if self.boundary(diffs, x, out).is_some() {
+        let (offsets, c) = self.scratch(workspace);
+        if self.locate(x, offsets, out).on_boundary() {
             return Ok(());
         }
-        let total = self.raw(diffs, c, out)?;
+        let total = self.raw(offsets, c, out)?;
         normalize(out, total)
     }
 
@@ -202,11 +220,12 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
         workspace: &mut Workspace<T, 2>,
         out: &mut [T],
     ) -> Result<(), EvalError> {
-        lanes::evaluate_rows(self, self, points, workspace, out)
+        run_blocks(self, self, points, workspace, out)
     }
 
-    /// The weights `w_i` above, in the polygon's units. [`EvalError::OnBoundary`] on an edge or
-    /// at a vertex, [`EvalError::Undefined`] on the line through an edge outside the polygon.
+    /// The weights `w_i` above, in the polygon's units. [`EvalError::OnBoundary`] on an edge
+    /// (edge `i` runs from vertex `i` to `i + 1`) or at a vertex (the edge that starts there),
+    /// [`EvalError::Undefined`] on the line through an edge outside the polygon.
     fn weights(
         &self,
         x: &Point<T, 2>,
@@ -214,24 +233,23 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
         out: &mut [T],
     ) -> Result<T, EvalError> {
         check_query(x, out, self.vertices.len())?;
-        let (diffs, c) = workspace.buffers(self.vertices.len(), self.vertices.len());
-        if self.boundary(diffs, x, out).is_some() {
-            let facet = out.iter().position(|o| *o != T::zero()).unwrap_or(0);
-            return Err(EvalError::OnBoundary { facet });
+        let (offsets, c) = self.scratch(workspace);
+        if let Some(error) = self.locate(x, offsets, out).boundary_error(|v| v) {
+            return Err(error);
         }
-        self.raw(diffs, c, out)?;
+        self.raw(offsets, c, out)?;
         // Undo the scaling: c ~ L^alpha, numerator ~ L^2, denominator ~ L^4.
         let unit = (T::one() / self.inv_scale).powf(self.alpha - cast::<T>(2.0));
         Ok(rescale(out, unit))
     }
 }
 
-/// [`FloaterHormannKos::boundary`], [`FloaterHormannKos::raw`] and the normalization for
-/// [`LANES`] points at once, with the same operations in the same order in every lane; lanes at
-/// a vertex, on an edge, at a pole or not finite are handed back.
+/// [`FloaterHormannKos::locate`], [`FloaterHormannKos::raw`] and the normalization for
+/// [`LANES`] points at once, through the same formulas; lanes at a vertex, on an edge, at a
+/// pole or not finite are handed back.
 impl<T: Real> BlockKernel<T, 2> for FloaterHormannKos<T> {
     fn block_scratch_len(&self) -> usize {
-        4 * self.vertices.len()
+        polygon_block_len(self.vertices.len())
     }
 
     #[inline(always)]
@@ -239,76 +257,44 @@ impl<T: Real> BlockKernel<T, 2> for FloaterHormannKos<T> {
         &self,
         x: &[Point<T, 2>; LANES],
         rows: [&mut [T]; LANES],
-        scratch: &mut [[T; LANES]],
+        scratch: &mut [Lanes<T>],
     ) -> u32 {
         let n = self.vertices.len();
-        // (A zero distance flags the lanes at a vertex, and a few more where it underflows.)
         let PolygonBlock {
             redo,
-            dx,
-            dy,
-            radii: c,
+            offsets,
             rest: weights,
-            at_vertex: mut boundary,
+            at_vertex,
             ..
         } = match polygon_block(&self.vertices, self.inv_scale, x, &rows, scratch) {
             Ok(block) => block,
             Err(all) => return all,
         };
-        // On an edge (as `boundary`): the edge's barycentric coordinates, by the one-point path.
-        // `c` holds the distances |X - P_k| for now.
-        let eps2 = Lanes::splat(T::default_epsilon() * T::default_epsilon());
+        let mut boundary = at_vertex;
         for i in 0..n {
             let j = if i + 1 < n { i + 1 } else { 0 };
-            let a2 = cross(dx, dy, i, j);
-            let tol = eps2 * Lanes(c[i]) * Lanes(c[j]);
-            let dot = Lanes(dx[i]) * Lanes(dx[j]) + Lanes(dy[i]) * Lanes(dy[j]);
-            for (k, b) in boundary.iter_mut().enumerate() {
-                *b |= a2.0[k].abs() <= tol.0[k] && dot.0[k] < T::zero();
-            }
+            boundary = boundary | on_edge(at(offsets, i), at(offsets, j));
         }
-        self.weights_from_distances(c.iter_mut().flatten());
-        let c = &*c;
-        let half = Lanes::splat(cast::<T>(0.5));
-        let mut total = Lanes::splat(T::zero());
-        let mut pole = [false; LANES];
+        // The c_i replace the distances (which the weights do not use).
+        self.power.apply_each(offsets.iter_mut().map(|o| &mut o[2]));
+        let offsets = &*offsets;
+        let mut total = Lanes::zero();
+        let mut pole = LaneMask::splat(false);
         for (i, w) in weights.iter_mut().enumerate() {
             let p = if i == 0 { n - 1 } else { i - 1 };
             let q = if i + 1 < n { i + 1 } else { 0 };
-            let a_prev = half * cross(dx, dy, p, i);
-            let a_here = half * cross(dx, dy, i, q);
-            // e = P_{i+1} - P_{i-1} = d_p - d_q; B_i = cross(d_p, e) / 2.
-            let (ex, ey) = (Lanes(dx[p]) - Lanes(dx[q]), Lanes(dy[p]) - Lanes(dy[q]));
-            let b = half * (Lanes(dx[p]) * ey - Lanes(dy[p]) * ex);
-            let den = a_prev * a_here;
-            for (k, pole) in pole.iter_mut().enumerate() {
-                *pole |= den.0[k] == T::zero();
-            }
-            let weight = (Lanes(c[q]) * a_prev + Lanes(c[i]) * b + Lanes(c[p]) * a_here) / den;
-            *w = weight.0;
+            let (weight, at_pole) = weight(
+                (at(offsets, p), at(offsets, i), at(offsets, q)),
+                (offsets[p][2], offsets[i][2], offsets[q][2]),
+            );
+            pole = pole | at_pole;
+            *w = weight;
             total = total + weight;
         }
         // Normalize, as `normalize` does.
-        let usable = std::array::from_fn(|i| {
-            let total = total.0[i];
-            redo & (1 << i) == 0
-                && !boundary[i]
-                && !pole[i]
-                && total != T::zero()
-                && total.is_finite()
-        });
-        redo | lanes::write_rows(rows, weights, total, usable, |w, inv, total| {
-            if inv.is_finite() {
-                w * inv
-            } else {
-                w / total
-            }
-        })
+        let usable = !(LaneMask::from_bits(redo) | boundary | pole)
+            & !total.eq(Lanes::zero())
+            & total.is_finite();
+        redo | kernel::write_rows(rows, weights, total, usable, normalized)
     }
-}
-
-/// `(X - P_a) x (X - P_b)` per lane, as `cross2`.
-#[inline(always)]
-fn cross<T: Real>(dx: &[[T; LANES]], dy: &[[T; LANES]], a: usize, b: usize) -> Lanes<T> {
-    Lanes(dx[a]) * Lanes(dy[b]) - Lanes(dy[a]) * Lanes(dx[b])
 }

@@ -16,7 +16,11 @@ pub use mvc2d::MeanValue2d;
 pub use mvc3d::MeanValue3d;
 
 use crate::error::{EvalError, ShapeError};
-use crate::lanes::{self, Lanes, LANES};
+use crate::kernel;
+use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
+use crate::located::{unit_coordinates, Location};
+use crate::num::{Mask, Num};
+use crate::tolerance::largest_finite;
 use crate::{Point, Real};
 
 /// Checks a closed polygon's vertices: at least three, finite, no zero-length edge.
@@ -45,13 +49,75 @@ pub(crate) fn cross2<T: Real>(a: &Point<T, 2>, b: &Point<T, 2>) -> T {
     a[0] * b[1] - a[1] * b[0]
 }
 
-/// Barycentric coordinates of `x` on the segment from `a` to `b` (by projection).
-pub(crate) fn segment_coordinates<T: Real>(da: &Point<T, 2>, db: &Point<T, 2>) -> (T, T) {
-    // da = x - a, db = x - b; the coordinate of a is |x - b| along the segment over its length.
-    let e = da - db; // b - a
-    let len2 = e.norm_squared();
-    let t = da.dot(&e) / len2; // position of x from a towards b
+/// `X - P` and `|X - P|` for one polygon vertex, per point.
+#[derive(Clone, Copy)]
+pub(crate) struct Offset<V> {
+    pub x: V,
+    pub y: V,
+    pub r: V,
+}
+
+/// `X - P` (scaled by `inv_scale`) and its length.
+#[inline(always)]
+pub(crate) fn offset<T: Real, V: Num<Scalar = T>>(
+    x: V,
+    y: V,
+    p: &Point<T, 2>,
+    inv_scale: T,
+) -> Offset<V> {
+    let u = (x - V::splat(p[0])) * V::splat(inv_scale);
+    let w = (y - V::splat(p[1])) * V::splat(inv_scale);
+    Offset {
+        x: u,
+        y: w,
+        r: (u * u + w * w).sqrt(),
+    }
+}
+
+/// `(X - P_a) x (X - P_b)`, twice the signed area of the triangle `(X, P_a, P_b)`.
+#[inline(always)]
+pub(crate) fn cross<V: Num>(a: Offset<V>, b: Offset<V>) -> V {
+    a.x * b.y - a.y * b.x
+}
+
+/// `(X - P_a) . (X - P_b)`.
+#[inline(always)]
+pub(crate) fn dot<V: Num>(a: Offset<V>, b: Offset<V>) -> V {
+    a.x * b.x + a.y * b.y
+}
+
+/// The coordinates of a point on the edge from `a` to `b` (by projection), from `da = X - P_a`
+/// and `db = X - P_b`.
+pub(crate) fn segment_coordinates<T: Real>(da: Offset<T>, db: Offset<T>) -> (T, T) {
+    // The coordinate of a is |x - b| along the segment over its length.
+    let (ex, ey) = (da.x - db.x, da.y - db.y); // b - a
+    let len2 = ex * ex + ey * ey;
+    let t = (da.x * ex + da.y * ey) / len2; // position of x from a towards b
     (T::one() - t, t)
+}
+
+/// Writes the coordinates of a point on edge `i` (from vertex `i` to `j`) into `out`.
+pub(crate) fn edge_coordinates<T: Real>(
+    out: &mut [T],
+    (i, j): (usize, usize),
+    (di, dj): (Offset<T>, Offset<T>),
+) -> Location {
+    let (li, lj) = segment_coordinates(di, dj);
+    out.iter_mut().for_each(|o| *o = T::zero());
+    out[i] = li;
+    out[j] = lj;
+    Location::Facet(i)
+}
+
+/// One homogeneous weight `w` divided by the sum `total` of all of them, with `inv = 1 /
+/// total`: one multiplication, or a division where the reciprocal overflows (a subnormal sum).
+#[inline(always)]
+pub(crate) fn normalized<T: Real>(w: T, inv: T, total: T) -> T {
+    if inv.is_finite() {
+        w * inv
+    } else {
+        w / total
+    }
 }
 
 /// Normalizes homogeneous weights by their sum; [`EvalError::Undefined`] where the sum
@@ -60,15 +126,10 @@ pub(crate) fn normalize<T: Real>(out: &mut [T], total: T) -> Result<(), EvalErro
     if total == T::zero() || !total.is_finite() {
         return Err(EvalError::Undefined);
     }
-    // One division; a subnormal sum (whose reciprocal overflows) divides instead.
     let inv = T::one() / total;
     let mut ok = true;
     for o in out.iter_mut() {
-        *o = if inv.is_finite() {
-            *o * inv
-        } else {
-            *o / total
-        };
+        *o = normalized(*o, inv, total);
         ok &= o.is_finite();
     }
     if ok {
@@ -88,62 +149,82 @@ pub(crate) fn rescale<T: Real>(out: &mut [T], unit: T) -> T {
     total
 }
 
+/// The per-vertex offsets of a polygon for one point, as `[x, y, r]` triples into `offsets`
+/// (read with [`at`]); the vertex the point is at (a distance of zero: the unit coordinate is
+/// then in `out`), or `None`.
+pub(crate) fn polygon_offsets<T: Real>(
+    vertices: &[Point<T, 2>],
+    inv_scale: T,
+    x: &Point<T, 2>,
+    offsets: &mut [[T; 3]],
+    out: &mut [T],
+) -> Option<Location> {
+    for (o, v) in offsets.iter_mut().zip(vertices) {
+        let off = offset(x[0], x[1], v, inv_scale);
+        *o = [off.x, off.y, off.r];
+    }
+    let v = offsets.iter().position(|o| o[2] == T::zero())?;
+    unit_coordinates(out, v);
+    Some(Location::Vertex(v))
+}
+
 /// What a polygon's block kernel starts from: per vertex `X - P_k` (scaled) and `|X - P_k|` for
 /// each lane's point, computed as the one-point paths compute them, `n` lanes of scratch for the
 /// rest, the smallest distance, the lanes at a vertex (a distance of zero) and the lanes that
-/// cannot be taken at all ([`lanes::unusable_lanes`]).
+/// cannot be taken at all ([`kernel::unusable_lanes`]).
 pub(crate) struct PolygonBlock<'a, T> {
     pub redo: u32,
-    pub dx: &'a [[T; LANES]],
-    pub dy: &'a [[T; LANES]],
-    pub radii: &'a mut [[T; LANES]],
-    pub rest: &'a mut [[T; LANES]],
+    /// `[x, y, r]` of each vertex's [`Offset`] (read with [`at`]).
+    pub offsets: &'a mut [[Lanes<T>; 3]],
+    pub rest: &'a mut [Lanes<T>],
     pub rmin: Lanes<T>,
-    pub at_vertex: [bool; LANES],
+    pub at_vertex: LaneMask,
 }
 
-/// The first pass of a polygon's block kernel over `scratch` (`4 n` lanes); `Err` with every
-/// lane when there is nothing the kernel can do.
+/// The scratch a polygon's block kernel needs for `n` vertices, in lanes.
+pub(crate) fn polygon_block_len(n: usize) -> usize {
+    4 * n
+}
+
+/// The first pass of a polygon's block kernel over `scratch` ([`polygon_block_len`] lanes);
+/// `Err` with every lane when there is nothing the kernel can do.
 #[inline(always)]
 pub(crate) fn polygon_block<'a, T: Real>(
     vertices: &[Point<T, 2>],
     inv_scale: T,
     x: &[Point<T, 2>; LANES],
     rows: &[&mut [T]; LANES],
-    scratch: &'a mut [[T; LANES]],
+    scratch: &'a mut [Lanes<T>],
 ) -> Result<PolygonBlock<'a, T>, u32> {
     let n = vertices.len();
-    let redo = lanes::unusable_lanes(x, rows, n);
-    if redo == (1 << LANES) - 1 || scratch.len() != 4 * n || n < 3 {
-        return Err((1 << LANES) - 1);
+    let redo = kernel::unusable_lanes(x, rows, n);
+    if redo == ALL_LANES || scratch.len() != polygon_block_len(n) || n < 3 {
+        return Err(ALL_LANES);
     }
-    let (dx, rest) = scratch.split_at_mut(n);
-    let (dy, rest) = rest.split_at_mut(n);
-    let (radii, rest) = rest.split_at_mut(n);
-    let mut rmin = Lanes::splat(T::max_value().unwrap_or(T::one()));
-    let mut at_vertex = [false; LANES];
-    for (((v, dx), dy), r) in vertices
-        .iter()
-        .zip(dx.iter_mut())
-        .zip(dy.iter_mut())
-        .zip(radii.iter_mut())
-    {
-        let u = Lanes(std::array::from_fn(|i| (x[i][0] - v[0]) * inv_scale));
-        let w = Lanes(std::array::from_fn(|i| (x[i][1] - v[1]) * inv_scale));
-        let len = (u * u + w * w).sqrt();
-        rmin = rmin.min(len);
-        for (a, l) in at_vertex.iter_mut().zip(len.0) {
-            *a |= l == T::zero();
-        }
-        (*dx, *dy, *r) = (u.0, w.0, len.0);
+    let (offsets, rest) = scratch.split_at_mut(3 * n);
+    let (offsets, _) = offsets.as_chunks_mut::<3>();
+    let xs = Lanes(x.map(|p| p[0]));
+    let ys = Lanes(x.map(|p| p[1]));
+    let mut rmin = Lanes::splat(largest_finite::<T>());
+    let mut at_vertex = LaneMask::splat(false);
+    for (o, v) in offsets.iter_mut().zip(vertices) {
+        let off = offset(xs, ys, v, inv_scale);
+        rmin = rmin.min(off.r);
+        at_vertex = at_vertex | off.r.eq(Lanes::zero());
+        *o = [off.x, off.y, off.r];
     }
     Ok(PolygonBlock {
         redo,
-        dx,
-        dy,
-        radii,
+        offsets,
         rest,
         rmin,
         at_vertex,
     })
+}
+
+/// The offset stored as the triple `[x, y, r]` (how the kernels keep them in scratch).
+#[inline(always)]
+pub(crate) fn at<V: Copy>(triples: &[[V; 3]], k: usize) -> Offset<V> {
+    let [x, y, r] = triples[k];
+    Offset { x, y, r }
 }

@@ -1,12 +1,17 @@
 //! Mean value coordinates for polygons (Floater 2003; Hormann & Floater 2006).
 
 use super::{
-    check_polygon, cross2, normalize, polygon_block, rescale, segment_coordinates, PolygonBlock,
+    at, check_polygon, dot, edge_coordinates, normalize, normalized, polygon_block,
+    polygon_block_len, polygon_offsets, rescale, Offset, PolygonBlock,
 };
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
-use crate::lanes::{self, BlockKernel, Lanes, LANES};
+use crate::kernel::{self, run_blocks, BlockKernel};
+use crate::lanes::{LaneMask, Lanes, LANES};
+use crate::located::Location;
+use crate::num::{Mask, Num};
 use crate::shape::power_of_two_scale;
+use crate::tolerance::{self, largest_finite};
 use crate::{Point, Real};
 
 /// Mean value coordinates for a closed polygon, convex or not, on the whole plane
@@ -30,6 +35,30 @@ pub struct MeanValue2d<T: Real> {
     /// `(P_{i+1} - P_i) / L`, precomputed so no cross product cancels far away.
     edges: Vec<Point<T, 2>>,
     inv_scale: T,
+}
+
+/// `tan(alpha_i / 2)` for the edge `e = P_j - P_i` from the offsets `di = X - P_i`,
+/// `dj = X - P_j` (one division: numerator and denominator are chosen first), and whether `X`
+/// is on the edge (within rounding: `D < 0` and `|A| <= eps^2 r_i r_j`).
+#[inline(always)]
+fn half_tan<V: Num>(e: &Point<V::Scalar, 2>, di: Offset<V>, dj: Offset<V>) -> (V, V::Mask) {
+    // (P_i - X) x (P_j - X) = (P_i - X) x (P_j - P_i): no cancellation far away.
+    let a = V::splat(e[0]) * di.y - V::splat(e[1]) * di.x;
+    let d = dot(di, dj);
+    let rr = di.r * dj.r;
+    let on = d.lt(V::zero())
+        & a.abs()
+            .le(V::splat(tolerance::on_facet::<V::Scalar>()) * rr);
+    let positive = d.ge(V::zero());
+    let tan = V::select(positive, a, rr - d) / V::select(positive, rr + d, a);
+    (tan, on)
+}
+
+/// The weight of a vertex from the half-angle tangents of its two edges, its distance `r` and
+/// the smallest distance `rmin` (every weight is scaled by it, so none overflows).
+#[inline(always)]
+fn weight<V: Num>(tan_prev: V, tan_next: V, r: V, rmin: V) -> V {
+    (tan_prev + tan_next) * (rmin / r)
 }
 
 impl<T: Real> MeanValue2d<T> {
@@ -56,55 +85,47 @@ impl<T: Real> MeanValue2d<T> {
         &self.vertices
     }
 
-    /// Weights (scaled geometry, each multiplied by `r_min`) into `out`, or the boundary answer.
-    /// Returns `Ok(Some(sum))` for weights, `Ok(None)` when `out` holds boundary coordinates.
+    /// The weights (scaled geometry, each multiplied by `r_min`) into `out` and their sum, or
+    /// the boundary coordinates in `out` and where the point is.
     fn compute(
         &self,
         x: &Point<T, 2>,
-        diffs: &mut [Point<T, 2>],
-        radii: &mut [T],
+        offsets: &mut [[T; 3]],
         tans: &mut [T],
         out: &mut [T],
-    ) -> Result<Option<(T, T)>, usize> {
+    ) -> Result<(T, T), Location> {
         let n = self.vertices.len();
-        let mut rmin = T::max_value().unwrap_or(T::one());
-        for ((d, r), v) in diffs.iter_mut().zip(radii.iter_mut()).zip(&self.vertices) {
-            *d = (x - v) * self.inv_scale;
-            *r = d.norm();
-            rmin = rmin.min(*r);
+        if let Some(vertex) = polygon_offsets(&self.vertices, self.inv_scale, x, offsets, out) {
+            return Err(vertex);
         }
-        if let Some(v) = radii.iter().position(|r| *r == T::zero()) {
-            out.iter_mut().for_each(|o| *o = T::zero());
-            out[v] = T::one();
-            return Err(v);
-        }
-        let eps2 = T::default_epsilon() * T::default_epsilon();
-        for i in 0..n {
+        let offsets = &*offsets;
+        let rmin = offsets
+            .iter()
+            .fold(largest_finite::<T>(), |m, o| m.min(o[2]));
+        for (i, (tan, e)) in tans.iter_mut().zip(&self.edges).enumerate() {
             let j = (i + 1) % n;
-            // (P_i - X) x (P_j - X) = (P_i - X) x (P_j - P_i): no cancellation far away.
-            let a = cross2(&self.edges[i], &diffs[i]);
-            let d = diffs[i].dot(&diffs[j]);
-            let rr = radii[i] * radii[j];
-            tans[i] = if d >= T::zero() {
-                a / (rr + d)
-            } else if a.abs() <= eps2 * rr {
-                // On the edge (within rounding): its barycentric coordinates.
-                let (li, lj) = segment_coordinates(&diffs[i], &diffs[j]);
-                out.iter_mut().for_each(|o| *o = T::zero());
-                out[i] = li;
-                out[j] = lj;
-                return Err(i);
-            } else {
-                (rr - d) / a
-            };
+            let (di, dj) = (at(offsets, i), at(offsets, j));
+            let (t, on) = half_tan(e, di, dj);
+            if on {
+                return Err(edge_coordinates(out, (i, j), (di, dj)));
+            }
+            *tan = t;
         }
         let mut total = T::zero();
         for i in 0..n {
-            let w = (tans[(i + n - 1) % n] + tans[i]) * (rmin / radii[i]);
+            let w = weight(tans[(i + n - 1) % n], tans[i], offsets[i][2], rmin);
             out[i] = w;
             total += w;
         }
-        Ok(Some((total, rmin)))
+        Ok((total, rmin))
+    }
+
+    /// Splits the workspace into the offsets (`[x, y, r]` per vertex) and the tangents.
+    fn scratch<'a>(&self, workspace: &'a mut Workspace<T, 2>) -> (&'a mut [[T; 3]], &'a mut [T]) {
+        let n = self.vertices.len();
+        let (_, scalars) = workspace.buffers(0, 4 * n);
+        let (offsets, tans) = scalars.split_at_mut(3 * n);
+        (offsets.as_chunks_mut::<3>().0, tans)
     }
 }
 
@@ -120,14 +141,11 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
         workspace: &mut Workspace<T, 2>,
         out: &mut [T],
     ) -> Result<(), EvalError> {
-        let n = self.vertices.len();
-        check_query(x, out, n)?;
-        let (diffs, scalars) = workspace.buffers(n, 2 * n);
-        let (radii, tans) = scalars.split_at_mut(n);
-        match self.compute(x, diffs, radii, tans, out) {
+        check_query(x, out, self.vertices.len())?;
+        let (offsets, tans) = self.scratch(workspace);
+        match self.compute(x, offsets, tans, out) {
             Err(_) => Ok(()),
-            Ok(Some((total, _))) => normalize(out, total),
-            Ok(None) => Err(EvalError::Undefined),
+            Ok((total, _)) => normalize(out, total),
         }
     }
 
@@ -139,34 +157,33 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
         workspace: &mut Workspace<T, 2>,
         out: &mut [T],
     ) -> Result<(), EvalError> {
-        lanes::evaluate_rows(self, self, points, workspace, out)
+        run_blocks(self, self, points, workspace, out)
     }
 
-    /// The weights `w_i` above, in the polygon's units; [`EvalError::OnBoundary`] on an edge.
+    /// The weights `w_i` above, in the polygon's units; [`EvalError::OnBoundary`] on an edge
+    /// (edge `i` runs from vertex `i` to `i + 1`) or at a vertex (the edge that starts there).
     fn weights(
         &self,
         x: &Point<T, 2>,
         workspace: &mut Workspace<T, 2>,
         out: &mut [T],
     ) -> Result<T, EvalError> {
-        let n = self.vertices.len();
-        check_query(x, out, n)?;
-        let (diffs, scalars) = workspace.buffers(n, 2 * n);
-        let (radii, tans) = scalars.split_at_mut(n);
-        match self.compute(x, diffs, radii, tans, out) {
-            Err(facet) => Err(EvalError::OnBoundary { facet }),
-            Ok(Some((_, rmin))) => Ok(rescale(out, self.inv_scale / rmin)),
-            Ok(None) => Err(EvalError::Undefined),
+        check_query(x, out, self.vertices.len())?;
+        let (offsets, tans) = self.scratch(workspace);
+        match self.compute(x, offsets, tans, out) {
+            Err(location) => Err(location
+                .boundary_error(|v| v)
+                .unwrap_or(EvalError::Undefined)),
+            Ok((_, rmin)) => Ok(rescale(out, self.inv_scale / rmin)),
         }
     }
 }
 
-/// [`MeanValue2d::compute`] and the normalization for [`LANES`] points at once, with the same
-/// operations in the same order in every lane; lanes at a vertex, on an edge, at a pole or not
-/// finite are handed back.
+/// [`MeanValue2d::compute`] and the normalization for [`LANES`] points at once, through the
+/// same formulas; lanes at a vertex, on an edge, at a pole or not finite are handed back.
 impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
     fn block_scratch_len(&self) -> usize {
-        4 * self.vertices.len()
+        polygon_block_len(self.vertices.len())
     }
 
     #[inline(always)]
@@ -174,14 +191,12 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
         &self,
         x: &[Point<T, 2>; LANES],
         rows: [&mut [T]; LANES],
-        scratch: &mut [[T; LANES]],
+        scratch: &mut [Lanes<T>],
     ) -> u32 {
         let n = self.vertices.len();
         let PolygonBlock {
             redo,
-            dx,
-            dy,
-            radii,
+            offsets,
             rest: weights,
             rmin,
             at_vertex,
@@ -189,73 +204,29 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
             Ok(block) => block,
             Err(all) => return all,
         };
-        let eps2 = Lanes::splat(T::default_epsilon() * T::default_epsilon());
-        let mut on_edge = [false; LANES];
-        let at = Offsets {
-            dx,
-            dy,
-            radii: &*radii,
-        };
-        let last = at.half_tan(&self.edges[n - 1], (n - 1, 0), eps2, &mut on_edge);
+        let offsets = &*offsets;
+        let mut on_edge = LaneMask::splat(false);
+        let (last, on) = half_tan(&self.edges[n - 1], at(offsets, n - 1), at(offsets, 0));
+        on_edge = on_edge | on;
         let mut previous = last;
-        let mut total = Lanes::splat(T::zero());
+        let mut total = Lanes::zero();
         for (i, w) in weights.iter_mut().enumerate() {
             let t = if i + 1 < n {
-                at.half_tan(&self.edges[i], (i, i + 1), eps2, &mut on_edge)
+                let (t, on) = half_tan(&self.edges[i], at(offsets, i), at(offsets, i + 1));
+                on_edge = on_edge | on;
+                t
             } else {
                 last
             };
-            let weight = (previous + t) * (rmin / Lanes(at.radii[i]));
-            *w = weight.0;
+            let weight = weight(previous, t, at(offsets, i).r, rmin);
+            *w = weight;
             total = total + weight;
             previous = t;
         }
         // Normalize, as `normalize` does.
-        let usable = std::array::from_fn(|i| {
-            let total = total.0[i];
-            redo & (1 << i) == 0
-                && !at_vertex[i]
-                && !on_edge[i]
-                && total != T::zero()
-                && total.is_finite()
-        });
-        redo | lanes::write_rows(rows, weights, total, usable, |w, inv, total| {
-            if inv.is_finite() {
-                w * inv
-            } else {
-                w / total
-            }
-        })
-    }
-}
-
-/// The block kernel's per-vertex `X - P_i` and `|X - P_i|`, per lane.
-struct Offsets<'a, T> {
-    dx: &'a [[T; LANES]],
-    dy: &'a [[T; LANES]],
-    radii: &'a [[T; LANES]],
-}
-
-impl<T: Real> Offsets<'_, T> {
-    /// `tan(alpha_i / 2)` for the edge `e` from vertex `i` to `j`, per lane, as in
-    /// [`MeanValue2d::compute`] (one division: numerator and denominator are chosen first);
-    /// marks the lanes on the edge.
-    #[inline(always)]
-    fn half_tan(
-        &self,
-        e: &Point<T, 2>,
-        (i, j): (usize, usize),
-        eps2: Lanes<T>,
-        on_edge: &mut [bool; LANES],
-    ) -> Lanes<T> {
-        let (di_x, di_y) = (Lanes(self.dx[i]), Lanes(self.dy[i]));
-        let a = Lanes::splat(e[0]) * di_y - Lanes::splat(e[1]) * di_x;
-        let d = di_x * Lanes(self.dx[j]) + di_y * Lanes(self.dy[j]);
-        let rr = Lanes(self.radii[i]) * Lanes(self.radii[j]);
-        let near = eps2 * rr;
-        for (k, on) in on_edge.iter_mut().enumerate() {
-            *on |= d.0[k] < T::zero() && a.0[k].abs() <= near.0[k];
-        }
-        Lanes::select_nonnegative(d, a, rr - d) / Lanes::select_nonnegative(d, rr + d, a)
+        let usable = !(LaneMask::from_bits(redo) | at_vertex | on_edge)
+            & !total.eq(Lanes::zero())
+            & total.is_finite();
+        redo | kernel::write_rows(rows, weights, total, usable, normalized)
     }
 }

@@ -3,7 +3,9 @@
 use super::{normalize, rescale};
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
+use crate::located::{unit_coordinates, Location};
 use crate::shape::{power_of_two_scale, ControlShape};
+use crate::tolerance;
 use crate::{cast, Point, Real};
 use std::collections::HashMap;
 
@@ -76,7 +78,6 @@ impl<T: Real> MeanValue3d<T> {
         }
         let scale = power_of_two_scale(shape.vertices());
         let inv_scale = T::one() / scale;
-        let eps = T::default_epsilon();
         let triangles = shape
             .facets()
             .iter()
@@ -89,7 +90,7 @@ impl<T: Real> MeanValue3d<T> {
                     vertices,
                     edges,
                     normal,
-                    on_plane: cast::<T>(8.0) * eps * normal.norm() * size,
+                    on_plane: tolerance::on_plane::<T>() * normal.norm() * size,
                 }
             })
             .collect();
@@ -104,15 +105,24 @@ impl<T: Real> MeanValue3d<T> {
         &self.shape
     }
 
-    /// Unnormalized weights (scaled geometry) into `out`; `Err(facet)` if `out` holds boundary
-    /// coordinates instead.
+    /// The first triangle that has vertex `v` (every vertex of a closed mesh has one).
+    fn facet_of_vertex(&self, v: usize) -> usize {
+        self.shape
+            .facets()
+            .iter()
+            .position(|t| t.contains(&v))
+            .unwrap_or(0)
+    }
+
+    /// Unnormalized weights (scaled geometry) into `out` and their sum, or the boundary
+    /// coordinates in `out` and where the point is (at a vertex or on a triangle).
     fn compute(
         &self,
         x: &Point<T, 3>,
         diffs: &mut [Point<T, 3>],
         dist: &mut [T],
         out: &mut [T],
-    ) -> Result<T, usize> {
+    ) -> Result<T, Location> {
         for ((a, d), v) in diffs
             .iter_mut()
             .zip(dist.iter_mut())
@@ -121,11 +131,11 @@ impl<T: Real> MeanValue3d<T> {
             *a = (v - x) * self.inv_scale;
             *d = a.norm();
         }
-        out.iter_mut().for_each(|o| *o = T::zero());
         if let Some(v) = dist.iter().position(|d| *d == T::zero()) {
-            out[v] = T::one();
-            return Err(0);
+            unit_coordinates(out, v);
+            return Err(Location::Vertex(v));
         }
+        out.iter_mut().for_each(|o| *o = T::zero());
         let half = cast::<T>(0.5);
         for (ti, t) in self.triangles.iter().enumerate() {
             let a = t.vertices.map(|v| diffs[v]);
@@ -142,7 +152,7 @@ impl<T: Real> MeanValue3d<T> {
                     for k in 0..3 {
                         out[t.vertices[k]] = areas[k] / s;
                     }
-                    return Err(ti);
+                    return Err(Location::Facet(ti));
                 }
                 continue; // in the triangle's plane, outside it: no contribution
             }
@@ -187,7 +197,8 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         }
     }
 
-    /// The weights `w_i` above, in the mesh's units; [`EvalError::OnBoundary`] on a triangle.
+    /// The weights `w_i` above, in the mesh's units; [`EvalError::OnBoundary`] on a triangle
+    /// (or at a vertex: the first triangle that has it).
     fn weights(
         &self,
         x: &Point<T, 3>,
@@ -198,7 +209,9 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         check_query(x, out, n)?;
         let (diffs, dist) = workspace.buffers(n, n);
         match self.compute(x, diffs, dist, out) {
-            Err(facet) => Err(EvalError::OnBoundary { facet }),
+            Err(location) => Err(location
+                .boundary_error(|v| self.facet_of_vertex(v))
+                .unwrap_or(EvalError::Undefined)),
             Ok(_) => Ok(rescale(out, self.inv_scale)),
         }
     }

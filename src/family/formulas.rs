@@ -1,0 +1,180 @@
+//! The formulas of the family's generic (any `N`) path, written once over [`Num`]: the one-point
+//! evaluation calls them with the scalar, the block kernel with [`Lanes`](crate::lanes::Lanes).
+//!
+//! For a query `X` with (scaled) vertex differences `D_v = X - P_v`:
+//! - per ridge, the distance to its affine hull `rho = |(s1, s2)|`, `s_k = across_k . D_origin`,
+//!   and (for `c = r^alpha`) the distance to its centre;
+//! - per facet, its height `h = normal . D_0` and
+//!   `d = sum_i k_i (rho_i - u_i)` with `rho_i - u_i = h^2 / (rho_i + u_i)` when `u_i > 0`
+//!   (`u_i = inward_i . D_ref`): the cancellation-free form of Eq. 4/12;
+//! - per pair, `omega = c (q* / (d1 d2))^beta` rescaled by the smallest product `q*`, and its
+//!   contributions `omega V^j` (apexes from facet heights, ridge vertices from cofactors) and
+//!   `omega Vol(S)` to `W`.
+
+use super::build::{Facet, Pair, Ridge};
+use super::weighting::PairC;
+use crate::num::Num;
+use crate::power::Power;
+use crate::{Point, Real};
+
+/// `sum a[i] * b[i]` in index order (the one order every path uses).
+#[inline(always)]
+pub(crate) fn dot<T: Real, V: Num<Scalar = T>, const N: usize>(a: &Point<T, N>, b: &[V; N]) -> V {
+    let mut s = V::zero();
+    for (a, b) in a.iter().zip(b) {
+        s = s + V::splat(*a) * *b;
+    }
+    s
+}
+
+/// The distance from `X` to the ridge's affine hull, from `D = X - P_origin`.
+#[inline(always)]
+pub(crate) fn ridge_distance<T: Real, V: Num<Scalar = T>, const N: usize>(
+    ridge: &Ridge<T, N>,
+    d: &[V; N],
+) -> V {
+    let s1 = dot(&ridge.across[0], d);
+    let s2 = dot(&ridge.across[1], d);
+    (s1 * s1 + s2 * s2).sqrt()
+}
+
+/// The distance from `X` to the ridge's centre, from `D = X - P_origin` and the distance `rho`
+/// to its hull (the same in 2D, where a ridge is a vertex).
+#[inline(always)]
+pub(crate) fn centre_distance<T: Real, V: Num<Scalar = T>, const N: usize>(
+    ridge: &Ridge<T, N>,
+    d: &[V; N],
+    rho: V,
+) -> V {
+    if N == 2 {
+        return rho;
+    }
+    let mut s = V::zero();
+    for (c, dc) in d.iter().enumerate() {
+        let e = *dc - V::splat(ridge.centre_offset[c]);
+        s = s + e * e;
+    }
+    s.sqrt()
+}
+
+/// The facet's height `h` over its hyperplane and its `d` (Eq. 4/12, without cancellation),
+/// from the vertex differences `diff(v)` and the ridge distances `rho(r)`.
+#[inline(always)]
+pub(crate) fn facet_height_and_d<'a, T: Real, V: Num<Scalar = T> + 'a, const N: usize>(
+    facet: &Facet<T, N>,
+    diff: impl Fn(usize) -> &'a [V; N],
+    rho: impl Fn(usize) -> V,
+) -> (V, V) {
+    let h = dot(&facet.normal, diff(facet.vertices[0]));
+    let mut d = V::zero();
+    for face in &facet.faces {
+        let u = dot(&face.inward, diff(face.reference));
+        let r = rho(face.ridge);
+        let g = V::select(u.gt(V::zero()), h * h / (r + u), r - u);
+        d = d + V::splat(face.k) * g;
+    }
+    (h, d)
+}
+
+/// The reference value `c_ref` of the ridge distances that the built-in `c = r^alpha` is
+/// divided by (so the ratios stay near 1): the largest distance over the pairs for
+/// `alpha > 0`, the smallest for `alpha < 0`; 1 for any other `c`.
+#[inline(always)]
+pub(crate) fn centre_reference<T: Real, V: Num<Scalar = T>, const N: usize>(
+    c: &PairC<T, N>,
+    pairs: &[Pair<T, N>],
+    centre: impl Fn(usize) -> V,
+    largest: T,
+) -> V {
+    match c.distance_power() {
+        Some(power) if power.value() > T::zero() => {
+            pairs.iter().fold(V::zero(), |m, p| m.max(centre(p.ridge)))
+        }
+        Some(_) => pairs
+            .iter()
+            .fold(V::splat(largest), |m, p| m.min(centre(p.ridge))),
+        None => V::one(),
+    }
+}
+
+/// The smallest product `d1 d2` over the pairs: the weights are rescaled by it, so every
+/// `(q* / (d1 d2))^beta` is at most 1.
+#[inline(always)]
+pub(crate) fn smallest_product<T: Real, V: Num<Scalar = T>, const N: usize>(
+    pairs: &[Pair<T, N>],
+    d: impl Fn(usize) -> V,
+    largest: T,
+) -> V {
+    pairs.iter().fold(V::splat(largest), |m, p| {
+        m.min(d(p.facets[0]) * d(p.facets[1]))
+    })
+}
+
+/// The built-in part of `c` for a pair: 1, or `(r / c_ref)^alpha` with `r` the distance to its
+/// ridge's centre. `None` for a user's function (the caller evaluates it).
+#[inline(always)]
+pub(crate) fn builtin_c<T: Real, V: Num<Scalar = T>, const N: usize>(
+    c: &PairC<T, N>,
+    centre: V,
+    c_ref: V,
+) -> Option<V> {
+    match c {
+        PairC::Unit => Some(V::one()),
+        PairC::Distance(power) => Some(power.apply(centre / c_ref)),
+        PairC::Custom(_) => None,
+    }
+}
+
+/// The rescaled pair weight `omega = c (q* / (d1 d2))^beta`.
+#[inline(always)]
+pub(crate) fn pair_weight<T: Real, V: Num<Scalar = T>>(
+    c: V,
+    beta: Power<T>,
+    qmin: V,
+    d1: V,
+    d2: V,
+) -> V {
+    c * beta.apply(qmin / (d1 * d2))
+}
+
+/// Adds the pair's `omega V^j` into `acc` (indexed by vertex) and returns its term
+/// `omega Vol(S)` of `W`, from the facet heights `height(f)` and `D_a = X - a`. A lane whose
+/// weight is zero is left exactly as it was (`-0 + 0` would not be).
+#[inline(always)]
+pub(crate) fn accumulate_pair<T: Real, V: Num<Scalar = T>, const N: usize>(
+    pair: &Pair<T, N>,
+    w: V,
+    height: impl Fn(usize) -> V,
+    da: &[V; N],
+    acc: &mut [V],
+) -> V {
+    let skip = w.eq(V::zero());
+    add_unless(
+        acc,
+        pair.apex[0],
+        w * V::splat(pair.apex_coef[0]) * height(pair.facets[1]),
+        skip,
+    );
+    add_unless(
+        acc,
+        pair.apex[1],
+        w * V::splat(pair.apex_coef[1]) * height(pair.facets[0]),
+        skip,
+    );
+    for j in 0..N - 1 {
+        add_unless(
+            acc,
+            pair.ridge_vertices[j],
+            w * dot(&pair.gradients[j], da),
+            skip,
+        );
+    }
+    // (W needs no such care: it is +0 or positive, and w = 0 adds +0.)
+    w * V::splat(pair.volume_weight)
+}
+
+/// `acc[i] += term`, except where `skip` (those values are left exactly as they were).
+#[inline(always)]
+fn add_unless<V: Num>(acc: &mut [V], i: usize, term: V, skip: V::Mask) {
+    acc[i] = V::select(skip, acc[i], acc[i] + term);
+}

@@ -1,0 +1,279 @@
+//! The 2D fast paths of the Yan–Schaefer family: the same mathematics as the generic
+//! evaluation, specialised to segments and corners, with one square root per vertex and one
+//! division per segment (the formulas are in [`formulas`]).
+//!
+//! - [`Planar`]: any 2D shape (open polylines, skeletons, graphs), pass by pass over vertices,
+//!   segments and corners;
+//! - [`Ring`]: a closed polygon whose corners are all active, where every pass is a contiguous
+//!   loop (and the block kernel one fused pass over the vertices).
+//!
+//! Both take beta in {1, 2} and `c` in {1, r, r^2} ([`CornerWeight`]) and hand a point whose
+//! weights leave the safe range to the generic evaluation.
+
+mod block;
+pub(crate) mod formulas;
+mod ring;
+
+pub(crate) use formulas::CornerWeight;
+pub(crate) use ring::Ring;
+
+use self::formulas::{corner, offset, segment, CornerData, Offset};
+use crate::located::{unit_coordinates, Location};
+use crate::tolerance;
+use crate::{Point, Real};
+
+/// What the 2D fast paths share: the scaling, the corner weight and the two thresholds.
+#[derive(Clone, Debug)]
+pub(crate) struct PlanarParams<T> {
+    /// The power of two that scales the geometry to unit size.
+    pub inv_scale: T,
+    pub weight: CornerWeight<T>,
+    /// `d` below which a point is on a segment.
+    pub on_facet: T,
+    /// Below this total weight the rescaled generic evaluation takes over (underflow).
+    pub tiny: T,
+}
+
+impl<T: Real> PlanarParams<T> {
+    pub(crate) fn new(inv_scale: T, weight: CornerWeight<T>, on_facet: T) -> Self {
+        Self {
+            inv_scale,
+            weight,
+            on_facet,
+            tiny: tolerance::planar_underflow::<T>(),
+        }
+    }
+
+    /// The point scaled to unit size, if it stays finite.
+    #[inline(always)]
+    fn scaled(&self, x: T, y: T) -> Option<(T, T)> {
+        let (xs, ys) = (x * self.inv_scale, y * self.inv_scale);
+        (xs.is_finite() && ys.is_finite()).then_some((xs, ys))
+    }
+}
+
+/// A segment `s -> t` and its edge `P_t - P_s` (scaled), length and squared length.
+#[derive(Clone, Debug)]
+pub(crate) struct Segment<T> {
+    pub s: usize,
+    pub t: usize,
+    pub ex: T,
+    pub ey: T,
+    pub len: T,
+    pub len2: T,
+}
+
+impl<T: Real> Segment<T> {
+    fn new(px: &[T], py: &[T], s: usize, t: usize) -> Self {
+        let (ex, ey) = (px[t] - px[s], py[t] - py[s]);
+        let len2 = ex * ex + ey * ey;
+        Self {
+            s,
+            t,
+            ex,
+            ey,
+            len: len2.sqrt(),
+            len2,
+        }
+    }
+
+    /// The coordinates of a point on this segment (or at one of its ends), from `X - P_s` and
+    /// `X - P_t`, into `out` (zeroed first); where the point is. `index` is the segment's
+    /// index among the facets.
+    pub(crate) fn snap(&self, index: usize, s: Offset<T>, t: Offset<T>, out: &mut [T]) -> Location {
+        if s.r == T::zero() {
+            unit_coordinates(out, self.s);
+            return Location::Vertex(self.s);
+        }
+        if t.r == T::zero() {
+            unit_coordinates(out, self.t);
+            return Location::Vertex(self.t);
+        }
+        out.iter_mut().for_each(|o| *o = T::zero());
+        out[self.s] = -(t.x * self.ex + t.y * self.ey) / self.len2;
+        out[self.t] = (s.x * self.ex + s.y * self.ey) / self.len2;
+        Location::Facet(index)
+    }
+}
+
+/// Per-vertex offsets in three arrays, read as [`Offset`]s.
+#[derive(Clone, Copy)]
+pub(crate) struct Offsets<'a, V> {
+    pub x: &'a [V],
+    pub y: &'a [V],
+    pub r: &'a [V],
+}
+
+impl<V: Copy> Offsets<'_, V> {
+    /// The offset of vertex `v`.
+    #[inline(always)]
+    pub(crate) fn at(&self, v: usize) -> Offset<V> {
+        Offset {
+            x: self.x[v],
+            y: self.y[v],
+            r: self.r[v],
+        }
+    }
+}
+
+/// A corner `(a, r, b)` with segments `f1 = (a, r)` and `f2 = (r, b)` (indices into the
+/// segments) and its data.
+#[derive(Clone, Debug)]
+struct Corner<T> {
+    a: usize,
+    r: usize,
+    b: usize,
+    f1: usize,
+    f2: usize,
+    data: CornerData<T>,
+}
+
+/// One corner's data for [`Planar::new`]: vertex indices `(a, r, b)`, indices of its two
+/// segments, and `m sin(phi)`.
+pub(crate) struct CornerInput<T> {
+    pub a: usize,
+    pub r: usize,
+    pub b: usize,
+    pub segments: [usize; 2],
+    pub m_sin: T,
+}
+
+impl<T: Real> CornerData<T> {
+    /// The data of the corner `(a, r, b)` (scaled positions `px`, `py`) whose segments start
+    /// at `a` and `r` when `forward` (and run the other way otherwise), times `m_sin`.
+    pub(crate) fn new(
+        px: &[T],
+        py: &[T],
+        [a, r, b]: [usize; 3],
+        forward: [bool; 2],
+        m_sin: T,
+    ) -> Self {
+        // V^a = area(X, r, b) = D_r x D_b / 2; V^b = area(a, r, X) = D_a x D_r / 2, each
+        // A2(segment) / 2 up to the segment's direction.
+        let half = T::one() / (T::one() + T::one());
+        let orient = |forward: bool| if forward { half } else { -half };
+        let (ax, ay) = (px[a], py[a]);
+        let (bx, by) = (px[b], py[b]);
+        let (rx, ry) = (px[r], py[r]);
+        let area = half * ((rx - ax) * (by - ay) - (ry - ay) * (bx - ax));
+        Self {
+            coef_a: m_sin * orient(forward[1]),
+            coef_b: m_sin * orient(forward[0]),
+            gx: m_sin * half * (bx - ax),
+            gy: m_sin * half * (by - ay),
+            vw: m_sin * area,
+        }
+    }
+}
+
+/// The 2D fast path for any shape.
+#[derive(Clone, Debug)]
+pub(crate) struct Planar<T> {
+    params: PlanarParams<T>,
+    px: Vec<T>,
+    py: Vec<T>,
+    segments: Vec<Segment<T>>,
+    corners: Vec<Corner<T>>,
+}
+
+impl<T: Real> Planar<T> {
+    /// `segments`: the active facets `[s, t]`; `corners`: the active pairs. Vertex positions are
+    /// scaled by `params.inv_scale` (a power of two).
+    pub(crate) fn new<const N: usize>(
+        vertices: &[Point<T, N>],
+        params: PlanarParams<T>,
+        segments: &[[usize; 2]],
+        corners: &[CornerInput<T>],
+    ) -> Self {
+        let px: Vec<T> = vertices.iter().map(|p| p[0] * params.inv_scale).collect();
+        let py: Vec<T> = vertices.iter().map(|p| p[1] * params.inv_scale).collect();
+        let segments: Vec<Segment<T>> = segments
+            .iter()
+            .map(|&[s, t]| Segment::new(&px, &py, s, t))
+            .collect();
+        let corners = corners
+            .iter()
+            .map(|c| {
+                let [f1, f2] = c.segments;
+                let forward = [segments[f1].s == c.a, segments[f2].s == c.r];
+                Corner {
+                    a: c.a,
+                    r: c.r,
+                    b: c.b,
+                    f1,
+                    f2,
+                    data: CornerData::new(&px, &py, [c.a, c.r, c.b], forward, c.m_sin),
+                }
+            })
+            .collect();
+        Self {
+            params,
+            px,
+            py,
+            segments,
+            corners,
+        }
+    }
+
+    /// Scratch needed: `dx, dy, r` per vertex and `1/d, A2` per segment.
+    pub(crate) fn scratch_len(&self) -> usize {
+        3 * self.px.len() + 2 * self.segments.len()
+    }
+
+    /// The coordinates at `(x, y)` into `out`, and where the point is; `None` if the point
+    /// needs the generic, rescaled evaluation (extreme range).
+    pub(crate) fn evaluate(
+        &self,
+        x: T,
+        y: T,
+        scratch: &mut [T],
+        out: &mut [T],
+    ) -> Option<Location> {
+        let n = self.px.len();
+        let (xs, ys) = self.params.scaled(x, y)?;
+        let (dx, rest) = scratch.split_at_mut(n);
+        let (dy, rest) = rest.split_at_mut(n);
+        let (r, rest) = rest.split_at_mut(n);
+        let (inv_d, area2) = rest.split_at_mut(self.segments.len());
+        for i in 0..n {
+            let o = offset(xs, ys, self.px[i], self.py[i]);
+            (dx[i], dy[i], r[i]) = (o.x, o.y, o.r);
+        }
+        let at = Offsets { x: dx, y: dy, r };
+        let mut snap = None;
+        for (k, sg) in self.segments.iter().enumerate() {
+            let terms = segment(at.at(sg.s), at.at(sg.t), sg.ex, sg.ey, sg.len);
+            let on = terms.on(self.params.on_facet);
+            inv_d[k] = if on { T::zero() } else { terms.inv_d() };
+            area2[k] = terms.a2;
+            if on && snap.is_none() {
+                snap = Some(k);
+            }
+        }
+        if let Some(k) = snap {
+            // On a segment (or at a vertex): its barycentric coordinates.
+            let sg = &self.segments[k];
+            return Some(sg.snap(k, at.at(sg.s), at.at(sg.t), out));
+        }
+        out.iter_mut().for_each(|o| *o = T::zero());
+        let mut total = T::zero();
+        for c in &self.corners {
+            let w = self.params.weight.apply(inv_d[c.f1], inv_d[c.f2], r[c.r]);
+            let terms = corner(&c.data, w, area2[c.f1], area2[c.f2], at.at(c.a));
+            out[c.a] += terms.to_a;
+            out[c.b] += terms.to_b;
+            out[c.r] += terms.to_r;
+            total += terms.to_w;
+        }
+        if !total.is_finite() || total <= self.params.tiny {
+            return None;
+        }
+        let inv = T::one() / total;
+        let mut ok = true;
+        for o in out.iter_mut() {
+            *o *= inv;
+            ok &= o.is_finite();
+        }
+        ok.then_some(Location::Off)
+    }
+}

@@ -1,0 +1,242 @@
+//! The block driver: kernels that evaluate [`LANES`] points at once ([`BlockKernel`]), run over
+//! a whole batch under `pulp`'s run-time SIMD dispatch, with the lanes a kernel cannot take
+//! handed back to the one-point path.
+//!
+//! A kernel computes its formulas with [`Lanes`] (the same generic functions the one-point path
+//! calls with the scalar), so every row it writes equals the one-point evaluation bit for bit;
+//! a lane that needs anything else — a point at a vertex or on the boundary, weights out of the
+//! kernel's range, a non-finite point — is reported in the returned bit mask, and the driver
+//! evaluates that point alone.
+
+use crate::coordinates::{evaluate_each, rows_fit, BarycentricCoordinates, Workspace};
+use crate::error::EvalError;
+use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
+use crate::num::Num;
+use crate::{Point, Real};
+
+/// Whether four `f64` lanes fit one SIMD register here (AVX2 on x86-64, detected at run time).
+pub(crate) fn wide_simd() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// A kernel that evaluates [`LANES`] points at once.
+pub(crate) trait BlockKernel<T: Real, const N: usize> {
+    /// The scratch [`BlockKernel::evaluate_block`] needs, in lanes.
+    fn block_scratch_len(&self) -> usize;
+
+    /// The coordinates at `x[i]` into `rows[i]` (one row per lane, `n` values each), using
+    /// `scratch`. Returns a bit mask of the lanes the caller must evaluate one by one (their
+    /// rows are left unspecified). Implementations are `#[inline(always)]`, so that they compile
+    /// with the instruction set [`run_blocks`] dispatches to.
+    fn evaluate_block(
+        &self,
+        x: &[Point<T, N>; LANES],
+        rows: [&mut [T]; LANES],
+        scratch: &mut [Lanes<T>],
+    ) -> u32;
+}
+
+/// [`BarycentricCoordinates::evaluate_rows`] for `coords` with a block kernel: four points at a
+/// time through `kernel`, with the widest SIMD instructions the CPU has (AVX2 where available,
+/// detected at run time by `pulp`), and the lanes the kernel hands back and the last
+/// `points.len() % LANES` points through `coords.evaluate`.
+pub(crate) fn run_blocks<T, const N: usize, C, K>(
+    coords: &C,
+    kernel: &K,
+    points: &[Point<T, N>],
+    workspace: &mut Workspace<T, N>,
+    out: &mut [T],
+) -> Result<(), EvalError>
+where
+    T: Real,
+    C: BarycentricCoordinates<T, N> + ?Sized,
+    K: BlockKernel<T, N>,
+{
+    let n = coords.vertex_count();
+    if !rows_fit(n, points.len(), out.len())? {
+        return Ok(());
+    }
+    // The kernel's scratch leaves the workspace while the one-point evaluations (of the lanes
+    // handed back) use the rest of it.
+    let mut scratch = std::mem::take(&mut workspace.lanes);
+    scratch.resize(kernel.block_scratch_len(), Lanes::zero());
+    let result = pulp::Arch::new().dispatch(Rows {
+        kernel,
+        n,
+        points,
+        out: &mut *out,
+        scratch: &mut scratch,
+        single: |i: usize, row: &mut [T]| coords.evaluate(&points[i], workspace, row),
+    });
+    workspace.lanes = scratch;
+    let done = result?;
+    evaluate_each(coords, &points[done..], workspace, &mut out[done * n..])
+}
+
+/// The lanes a block kernel cannot take from the start: a point with a non-finite coordinate
+/// (the one-point path reports it), or a row that is not `n` long.
+#[inline(always)]
+pub(crate) fn unusable_lanes<T: Real, const N: usize>(
+    x: &[Point<T, N>; LANES],
+    rows: &[&mut [T]; LANES],
+    n: usize,
+) -> u32 {
+    let mut mask = 0;
+    for (i, (p, row)) in x.iter().zip(rows).enumerate() {
+        if p.iter().any(|c| !c.is_finite()) || row.len() != n {
+            mask |= 1 << i;
+        }
+    }
+    mask
+}
+
+/// The last step of a block kernel: row `i` becomes lane `i` of `acc` (one value per vertex)
+/// scaled by `scale(value, 1 / W_i, W_i)`, for every lane that is `usable`; returns the bit mask
+/// of the other lanes and of those where a coordinate is not finite.
+#[inline(always)]
+pub(crate) fn write_rows<T: Real>(
+    rows: [&mut [T]; LANES],
+    acc: &[Lanes<T>],
+    total: Lanes<T>,
+    usable: LaneMask,
+    scale: impl Fn(T, T, T) -> T,
+) -> u32 {
+    let mut redo = 0;
+    for (i, row) in rows.into_iter().enumerate() {
+        if !usable.lane(i) {
+            redo |= 1 << i;
+            continue;
+        }
+        let total = total.0[i];
+        let inv = T::one() / total;
+        let mut ok = true;
+        for (o, a) in row.iter_mut().zip(acc) {
+            *o = scale(a.0[i], inv, total);
+            ok &= o.is_finite();
+        }
+        if !ok {
+            redo |= 1 << i;
+        }
+    }
+    redo
+}
+
+/// [`run_blocks`] as an operation for `pulp`'s dispatch.
+struct Rows<'a, K, T: Real, const N: usize, F> {
+    kernel: &'a K,
+    n: usize,
+    points: &'a [Point<T, N>],
+    out: &'a mut [T],
+    scratch: &'a mut [Lanes<T>],
+    single: F,
+}
+
+impl<K, T, const N: usize, F> pulp::WithSimd for Rows<'_, K, T, N, F>
+where
+    K: BlockKernel<T, N>,
+    T: Real,
+    F: FnMut(usize, &mut [T]) -> Result<(), EvalError>,
+{
+    type Output = Result<usize, EvalError>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        let Rows {
+            kernel,
+            n,
+            points,
+            out,
+            scratch,
+            mut single,
+        } = self;
+        if n == 0 {
+            return Ok(0);
+        }
+        let mut done = 0;
+        for (pts, rows) in points
+            .chunks_exact(LANES)
+            .zip(out.chunks_exact_mut(LANES * n))
+        {
+            let mut split = rows.chunks_exact_mut(n);
+            let block_rows = std::array::from_fn(|_| split.next().unwrap_or_default());
+            let x: [Point<T, N>; LANES] = std::array::from_fn(|i| pts[i]);
+            let redo = kernel.evaluate_block(&x, block_rows, scratch) & ALL_LANES;
+            if redo != 0 {
+                for (i, row) in rows.chunks_exact_mut(n).enumerate() {
+                    if redo & (1 << i) != 0 {
+                        single(done + i, row)?;
+                    }
+                }
+            }
+            done += LANES;
+        }
+        Ok(done)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{BlockKernel, LANES};
+    use crate::lanes::Lanes;
+    use crate::num::Num;
+    use crate::{shapes, ControlShape, Point, Weighting, YanSchaefer};
+
+    /// Runs `kernel` on four ordinary points (off the boundary and the poles) and returns the
+    /// lanes it hands back: none, or the block kernels would silently do nothing (and batches
+    /// lose their speed, not their results).
+    fn handed_back<const N: usize>(
+        kernel: &impl BlockKernel<f64, N>,
+        n: usize,
+        x: [Point<f64, N>; LANES],
+    ) -> u32 {
+        let mut rows = vec![0.0; LANES * n];
+        let mut scratch = vec![Lanes::zero(); kernel.block_scratch_len()];
+        let mut split = rows.chunks_exact_mut(n);
+        let rows = std::array::from_fn(|_| split.next().unwrap());
+        kernel.evaluate_block(&x, rows, &mut scratch)
+    }
+
+    #[test]
+    fn block_kernels_take_ordinary_points() {
+        use crate::family::FastPath;
+        let x2 = [[0.1, 0.2], [-0.3, 0.05], [2.0, 1.0], [0.0, -0.6]].map(Point::from);
+        let polygon = ControlShape::polygon(shapes::regular_polygon(12, 1.0)).unwrap();
+        let ring = YanSchaefer::standard(polygon.clone()).unwrap();
+        let FastPath::Ring(kernel) = ring.fast_path() else {
+            panic!("a regular polygon takes the ring path");
+        };
+        assert_eq!(handed_back(kernel, 12, x2), 0);
+        let open = ControlShape::polyline(shapes::regular_polygon(12, 1.0)).unwrap();
+        let planar = YanSchaefer::standard(open).unwrap();
+        let FastPath::Planar(kernel) = planar.fast_path() else {
+            panic!("an open polyline takes the planar path");
+        };
+        assert_eq!(handed_back(kernel, 12, x2), 0);
+        let generic = YanSchaefer::new(polygon, 3.0, Weighting::Unit).unwrap();
+        assert!(matches!(generic.fast_path(), FastPath::Generic));
+        assert_eq!(handed_back(&generic, 12, x2), 0);
+        let (v, f) = shapes::icosphere::<f64>(1);
+        let sphere = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
+        let x3 = [
+            [0.1, 0.2, 0.3],
+            [-0.3, 0.05, 0.0],
+            [2.0, 1.0, -1.0],
+            [0.0, -0.6, 0.1],
+        ];
+        assert_eq!(handed_back(&sphere, 42, x3.map(Point::from)), 0);
+        let mean_value = crate::MeanValue2d::new(shapes::regular_polygon(12, 1.0)).unwrap();
+        assert_eq!(handed_back(&mean_value, 12, x2), 0);
+        for alpha in [0.0, 1.0, 2.0] {
+            let fhk = crate::FloaterHormannKos::new(shapes::regular_polygon(12, 1.0), alpha);
+            let x_inside = [[0.1, 0.2], [-0.3, 0.05], [0.5, -0.5], [0.0, -0.6]].map(Point::from);
+            assert_eq!(handed_back(&fhk.unwrap(), 12, x_inside), 0);
+        }
+    }
+}

@@ -1,0 +1,155 @@
+//! The number type the formulas are written over.
+//!
+//! Every formula of the crate that is evaluated both for one point and for a block of points
+//! (and, through the same code, with derivatives) is one generic function over [`Num`]: the
+//! one-point paths instantiate it with the scalar `T`, the block kernels with
+//! [`Lanes<T>`](crate::lanes::Lanes) (four points side by side). Each instantiation performs the
+//! same IEEE operations in the same order, so the block kernels agree with the one-point paths
+//! bit for bit by construction.
+//!
+//! The trait has only what the formulas use: arithmetic, square root, absolute value,
+//! `min`/`max`, powers for the exponents, constants (`splat`),
+//! comparisons that give a [`Mask`], and `select`. A comparison of lanes compares lane by lane;
+//! `select` picks lane by lane. For the scalar a mask is a `bool` and `select` an `if`.
+
+use crate::Real;
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+/// The outcome of a comparison: one `bool` per point.
+pub(crate) trait Mask:
+    Copy + BitOr<Output = Self> + BitAnd<Output = Self> + Not<Output = Self>
+{
+    /// The same answer for every point.
+    fn splat(value: bool) -> Self;
+}
+
+impl Mask for bool {
+    #[inline(always)]
+    fn splat(value: bool) -> Self {
+        value
+    }
+}
+
+/// A number the formulas can be evaluated with: the scalar `T` itself, or several values of
+/// `T` side by side. Every operation acts value by value, with the IEEE semantics of `T`.
+pub(crate) trait Num:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    /// The scalar each value is made of.
+    type Scalar: Real;
+    /// The outcome of comparing two of these.
+    type Mask: Mask;
+
+    /// The constant `x` (in every lane).
+    fn splat(x: Self::Scalar) -> Self;
+    /// The square root.
+    fn sqrt(self) -> Self;
+    /// The absolute value.
+    fn abs(self) -> Self;
+    /// The smaller of the two, as [`nalgebra::RealField::min`] (a NaN loses to a number).
+    fn min(self, other: Self) -> Self;
+    /// The larger of the two, as [`nalgebra::RealField::max`] (a NaN loses to a number).
+    fn max(self, other: Self) -> Self;
+    /// `self^k` for an integer `k`.
+    fn powi(self, k: i32) -> Self;
+    /// `self^e` for a real `e`.
+    fn powf(self, e: Self::Scalar) -> Self;
+
+    /// `self > other`.
+    fn gt(self, other: Self) -> Self::Mask;
+    /// `self >= other`.
+    fn ge(self, other: Self) -> Self::Mask;
+    /// `self < other`.
+    fn lt(self, other: Self) -> Self::Mask;
+    /// `self <= other`.
+    fn le(self, other: Self) -> Self::Mask;
+    /// `self == other`.
+    fn eq(self, other: Self) -> Self::Mask;
+    /// Neither infinite nor NaN.
+    fn is_finite(self) -> Self::Mask;
+
+    /// `if mask { a } else { b }`, value by value.
+    fn select(mask: Self::Mask, a: Self, b: Self) -> Self;
+
+    /// The constant 0.
+    #[inline(always)]
+    fn zero() -> Self {
+        Self::splat(<Self::Scalar as num_traits::Zero>::zero())
+    }
+    /// The constant 1.
+    #[inline(always)]
+    fn one() -> Self {
+        Self::splat(<Self::Scalar as num_traits::One>::one())
+    }
+}
+
+impl<T: Real> Num for T {
+    type Scalar = T;
+    type Mask = bool;
+
+    #[inline(always)]
+    fn splat(x: T) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        nalgebra::ComplexField::sqrt(self)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        nalgebra::ComplexField::abs(self)
+    }
+    #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        nalgebra::RealField::min(self, other)
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        nalgebra::RealField::max(self, other)
+    }
+    #[inline(always)]
+    fn powi(self, k: i32) -> Self {
+        nalgebra::ComplexField::powi(self, k)
+    }
+    #[inline(always)]
+    fn powf(self, e: T) -> Self {
+        nalgebra::ComplexField::powf(self, e)
+    }
+    #[inline(always)]
+    fn gt(self, other: Self) -> bool {
+        self > other
+    }
+    #[inline(always)]
+    fn ge(self, other: Self) -> bool {
+        self >= other
+    }
+    #[inline(always)]
+    fn lt(self, other: Self) -> bool {
+        self < other
+    }
+    #[inline(always)]
+    fn le(self, other: Self) -> bool {
+        self <= other
+    }
+    #[inline(always)]
+    fn eq(self, other: Self) -> bool {
+        self == other
+    }
+    #[inline(always)]
+    fn is_finite(self) -> bool {
+        nalgebra::ComplexField::is_finite(&self)
+    }
+    #[inline(always)]
+    fn select(mask: bool, a: Self, b: Self) -> Self {
+        if mask {
+            a
+        } else {
+            b
+        }
+    }
+}

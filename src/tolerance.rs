@@ -1,0 +1,115 @@
+//! Every tolerance and cut-off of the crate, named, in one place, with where its value comes
+//! from. Tolerances are relative: geometry is scaled by a power of two to unit size first
+//! (`shape::power_of_two_scale`), so "eps" below is `T::default_epsilon()` (the unit
+//! roundoff times two) in units of the shape's size.
+
+use crate::{cast, Real};
+
+/// The largest finite value of `T`: the start of a running minimum. (For a scalar type that
+/// does not report one, `1 / eps^4`, far beyond any quantity the crate compares with it.)
+#[inline]
+pub(crate) fn largest_finite<T: Real>() -> T {
+    T::max_value().unwrap_or_else(|| {
+        let eps2 = T::default_epsilon() * T::default_epsilon();
+        T::one() / (eps2 * eps2)
+    })
+}
+
+/// `eps^2`: a query point is **on a facet** (and gets the facet's barycentric coordinates)
+/// where the facet's `d` is at most this (the family), or where the doubled area of the
+/// triangle `(X, edge)` is at most this times the product of the distances to the edge's ends
+/// (Floater–Hormann–Kós and 2D mean value coordinates). `d` grows like `h^2 / |e|` with the
+/// distance `h` from the facet, so this snaps points within about `eps` of the size: the
+/// rounding error of the facet's position itself.
+#[inline]
+pub(crate) fn on_facet<T: Real>() -> T {
+    T::default_epsilon() * T::default_epsilon()
+}
+
+/// `4 N eps`: a facet pair whose kappa-free dihedral sine is at most this is **flat** and is
+/// dropped (its simplex has no volume to blend). The sine is a ratio of volumes computed from
+/// `N` factors of QR diagonals and a determinant of `N` columns, each with a relative error of
+/// a few `eps`, so a flat pair's computed sine is within `4 N eps`.
+#[inline]
+pub(crate) fn flat_pair<T: Real>(n: usize) -> T {
+    T::default_epsilon() * cast::<T>(4.0 * n as f64)
+}
+
+/// `16 N eps` (relative to the facet's longest edge): a facet whose QR factorization has a
+/// diagonal entry this small is **degenerate** (zero `(N-1)`-volume) and rejected. Householder
+/// QR is backward stable with an error of a small multiple of `N eps`; 16 leaves room for the
+/// scaling of the edges.
+#[inline]
+pub(crate) fn degenerate_facet<T: Real>(n: usize) -> T {
+    T::default_epsilon() * cast::<T>(16.0 * n as f64)
+}
+
+/// `64 eps` (radians): two facets around a ridge closer than this in angle **coincide** and
+/// cannot be ordered (the pairing rule needs a strict angular order). The angles come from
+/// `atan2` of projections onto an orthonormal frame (errors of a few `eps` each).
+#[inline]
+pub(crate) fn coincident_facets<T: Real>() -> T {
+    T::default_epsilon() * cast::<T>(64.0)
+}
+
+/// `16 eps` (relative to the product of the two edge lengths): a polygon corner whose cross
+/// product is this small is **not strictly convex** (Floater–Hormann–Kós needs strict
+/// convexity): the rounding error of a cross product of scaled edges is a few `eps`.
+#[inline]
+pub(crate) fn convex_corner<T: Real>() -> T {
+    T::default_epsilon() * cast::<T>(16.0)
+}
+
+/// `1e-6` (radians): a convex polygon's turning angles add up to `2 pi`; a sum this far from it
+/// means the polygon winds more than once. Any error far below the gap to `4 pi` would do; the
+/// value only has to exceed the `n` rounding errors of the `atan2` terms.
+#[inline]
+pub(crate) fn winding<T: Real>() -> T {
+    cast::<T>(1e-6)
+}
+
+/// `8 eps` (relative to `|normal| * size` of a triangle): a point whose determinant with a
+/// triangle of a 3D mean value cage is this small lies **in the triangle's plane** (within the
+/// rounding of the determinant's three products).
+#[inline]
+pub(crate) fn on_plane<T: Real>() -> T {
+    T::default_epsilon() * cast::<T>(8.0)
+}
+
+/// `sqrt(1 / largest finite)`: the 2D fast paths of the family hand a point to the rescaled
+/// generic evaluation when their (unrescaled) `W` is below this, before the products of weights
+/// can underflow.
+#[inline]
+pub(crate) fn planar_underflow<T: Real>() -> T {
+    (T::one() / largest_finite::<T>()).sqrt()
+}
+
+/// `64`: integer exponents `beta` up to this are raised by `powi` (repeated multiplication,
+/// faster than `powf` and as accurate for such small exponents); larger ones by `powf`.
+pub(crate) const LARGEST_INTEGER_EXPONENT: i32 = 64;
+
+/// `96` vertices: below this, the closed-polygon block kernel in `f32` beats the one-point ring
+/// path (which vectorizes over the vertices); measured on an AVX2 machine, where `f32`'s four
+/// lanes fill only half a register.
+pub(crate) const RING_BLOCK_F32_VERTICES: usize = 96;
+
+/// `16` points: [`crate::batch::for_each_row`] evaluates its stream in blocks of this many, so
+/// the block kernels apply while the sink still sees rows one by one.
+pub(crate) const STREAM_BLOCK: usize = 16;
+
+/// `8` blocks per thread, `64..=4096` points per block: how
+/// [`crate::batch::par_evaluate_batch`] splits its points (enough blocks to balance the threads,
+/// each big enough that scheduling costs nothing next to the work).
+#[cfg(feature = "rayon")]
+pub(crate) const PARALLEL_BLOCKS_PER_THREAD: usize = 8;
+/// The smallest parallel block (see [`PARALLEL_BLOCKS_PER_THREAD`]).
+#[cfg(feature = "rayon")]
+pub(crate) const PARALLEL_MIN_BLOCK: usize = 64;
+/// The largest parallel block (see [`PARALLEL_BLOCKS_PER_THREAD`]).
+#[cfg(feature = "rayon")]
+pub(crate) const PARALLEL_MAX_BLOCK: usize = 4096;
+
+/// `256` points: the smallest piece of work a thread takes in
+/// [`crate::Binding::par_deform_into`] (a few microseconds of multiply-adds).
+#[cfg(feature = "rayon")]
+pub(crate) const PARALLEL_MIN_DEFORM: usize = 256;
