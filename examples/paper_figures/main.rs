@@ -9,6 +9,10 @@
 //! ```
 //! `GBC_FIGURES_QUICK=1` in the environment is the same as `--quick`.
 
+mod analysis;
+mod construction;
+mod font;
+mod plot;
 mod raster;
 mod scenes;
 
@@ -23,6 +27,15 @@ pub struct Config {
     pub grid: usize,
     /// Subdivision level of the 3D meshes.
     pub mesh: usize,
+    /// Points per side of the grids that measure (the negative region of the hexagon).
+    pub measure: usize,
+}
+
+impl Config {
+    /// Pixels per font cell for labels (2 at full size, 1 for the quick run).
+    pub fn text(&self) -> f64 {
+        (self.panel as f64 / 160.0).max(1.0)
+    }
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -45,6 +58,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             panel: 96,
             grid: 20,
             mesh: 1,
+            measure: 120,
         }
     } else {
         Config {
@@ -52,9 +66,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             panel: 320,
             grid: 90,
             mesh: 3,
+            measure: 3000,
         }
     };
     println!("writing figures into {}", cfg.out.display());
+    analysis::start_measurements(&cfg)?;
     scenes::figure_2(&cfg)?;
     scenes::figure_5(&cfg)?;
     scenes::figure_7(&cfg)?;
@@ -64,5 +80,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     scenes::figure_14(&cfg)?;
     scenes::figure_8(&cfg)?;
     scenes::figure_11(&cfg)?;
+    construction::triangle_areas(&cfg)?;
+    construction::pair_simplex(&cfg)?;
+    construction::closed_walk(&cfg)?;
+    construction::two_components(&cfg)?;
+    construction::ridge_order(&cfg)?;
+    analysis::beta_series(&cfg)?;
+    analysis::interpolation_rate(&cfg)?;
+    analysis::dominant_pairs(&cfg)?;
+    analysis::negative_hexagon(&cfg)?;
+    analysis::far_field(&cfg)?;
     Ok(())
 }

@@ -1,6 +1,8 @@
 //! The figures: shapes, fields, pictures and meshes, all generated here.
 
-use crate::raster::{fill_triangle, render_mesh, Image, Rgb, BLACK, WHITE};
+use crate::font::{self, Align};
+use crate::plot::{colour_bar, field_image, row, row_title, stack, titled, Scale, INK, PALETTE};
+use crate::raster::{fill_triangle, mix, render_layer, Image, Rgb, BLACK, WHITE};
 use crate::Config;
 use gbc::{
     BarycentricCoordinates, ControlShape, MeanValue2d, Point, Weighting, Workspace, YanSchaefer,
@@ -9,35 +11,37 @@ use std::error::Error;
 use std::f64::consts::PI;
 use std::io::Write;
 
-type P2 = Point<f64, 2>;
-type P3 = Point<f64, 3>;
-type Res = Result<(), Box<dyn Error>>;
+pub(crate) type P2 = Point<f64, 2>;
+pub(crate) type P3 = Point<f64, 3>;
+pub(crate) type Res = Result<(), Box<dyn Error>>;
+/// A scalar field of the plane (None where it has no value).
+pub(crate) type Field<'a> = dyn Fn(P2) -> Option<f64> + 'a;
 
-fn p2(x: f64, y: f64) -> P2 {
+pub(crate) fn p2(x: f64, y: f64) -> P2 {
     Point::from([x, y])
 }
 
 /// A square window of the plane, mapped to a square of pixels (y up).
 #[derive(Clone, Copy)]
-struct View {
-    cx: f64,
-    cy: f64,
-    half: f64,
-    px: usize,
+pub(crate) struct View {
+    pub cx: f64,
+    pub cy: f64,
+    pub half: f64,
+    pub px: usize,
 }
 
 impl View {
-    fn new(cx: f64, cy: f64, half: f64, px: usize) -> Self {
+    pub fn new(cx: f64, cy: f64, half: f64, px: usize) -> Self {
         Self { cx, cy, half, px }
     }
-    fn pixel(&self, p: &P2) -> (f64, f64) {
+    pub fn pixel(&self, p: &P2) -> (f64, f64) {
         let s = self.px as f64 / (2.0 * self.half);
         (
             (p[0] - self.cx + self.half) * s,
             (self.cy + self.half - p[1]) * s,
         )
     }
-    fn at(&self, i: usize, j: usize) -> P2 {
+    pub fn at(&self, i: usize, j: usize) -> P2 {
         let s = 2.0 * self.half / self.px as f64;
         p2(
             self.cx - self.half + (i as f64 + 0.5) * s,
@@ -46,49 +50,16 @@ impl View {
     }
 }
 
-fn rgb(c: colorous::Color) -> Rgb {
-    Rgb(c.r, c.g, c.b)
-}
-
-/// A scalar field as the paper draws it: a colour map over [lo, hi], level-set lines every
-/// `step`, white where the field is undefined or far out of range (poles).
-fn field(
-    view: View,
-    lo: f64,
-    hi: f64,
-    step: f64,
-    map: colorous::Gradient,
-    f: &dyn Fn(P2) -> Option<f64>,
-) -> Image {
+/// A scalar field sampled at the pixel centres of `view` and drawn with the shared conventions
+/// of `plot`: a diverging colour map around zero, hatching beyond the range, white where the
+/// field has no value.
+pub(crate) fn field(view: View, scale: &Scale, size: f64, f: &dyn Fn(P2) -> Option<f64>) -> Image {
     let n = view.px;
     let vals: Vec<Option<f64>> = (0..n * n).map(|k| f(view.at(k % n, k / n))).collect();
-    let mut img = Image::new(n, n, WHITE);
-    let span = hi - lo;
-    for j in 0..n {
-        for i in 0..n {
-            let Some(v) = vals[j * n + i] else { continue };
-            if !v.is_finite() || v < lo - span || v > hi + span {
-                continue;
-            }
-            let t = ((v - lo) / span).clamp(0.0, 1.0);
-            let mut c = rgb(map.eval_continuous(t));
-            let level = |v: f64| (v / step).floor() as i64;
-            let neighbour = |i2: usize, j2: usize| vals[j2 * n + i2].filter(|w| w.is_finite());
-            let edge = [(i + 1, j), (i, j + 1)]
-                .iter()
-                .filter(|(a, b)| *a < n && *b < n)
-                .filter_map(|&(a, b)| neighbour(a, b))
-                .any(|w| level(w) != level(v));
-            if edge {
-                c = Rgb(c.0 / 3, c.1 / 3, c.2 / 3);
-            }
-            img.px[j * n + i] = c;
-        }
-    }
-    img
+    field_image(n, &vals, scale, size)
 }
 
-fn draw_edges(
+pub(crate) fn draw_edges(
     img: &mut Image,
     view: View,
     vertices: &[P2],
@@ -129,37 +100,11 @@ fn draw_edges(
     }
 }
 
-fn cycle(n: usize) -> Vec<[usize; 2]> {
+pub(crate) fn cycle(n: usize) -> Vec<[usize; 2]> {
     (0..n).map(|i| [i, (i + 1) % n]).collect()
 }
 
-/// Panels side by side, with a white gutter.
-fn row(panels: &[Image]) -> Image {
-    let gap = 6;
-    let w = panels.iter().map(|p| p.w).sum::<usize>() + gap * (panels.len() + 1);
-    let h = panels.iter().map(|p| p.h).max().unwrap_or(0) + 2 * gap;
-    let mut img = Image::new(w, h, WHITE);
-    let mut x = gap;
-    for p in panels {
-        img.blit(p, x, gap);
-        x += p.w + gap;
-    }
-    img
-}
-
-fn stack(rows: &[Image]) -> Image {
-    let w = rows.iter().map(|r| r.w).max().unwrap_or(0);
-    let h = rows.iter().map(|r| r.h).sum();
-    let mut img = Image::new(w, h, WHITE);
-    let mut y = 0;
-    for r in rows {
-        img.blit(r, 0, y);
-        y += r.h;
-    }
-    img
-}
-
-fn save(cfg: &Config, name: &str, img: &Image, what: &str) -> Res {
+pub(crate) fn save(cfg: &Config, name: &str, img: &Image, what: &str) -> Res {
     let path = cfg.out.join(name);
     img.save(&path)?;
     println!("{}: {what}", path.display());
@@ -167,7 +112,7 @@ fn save(cfg: &Config, name: &str, img: &Image, what: &str) -> Res {
 }
 
 /// One basis function of any construction, as a field (None where it is undefined).
-fn basis<'a, C: BarycentricCoordinates<f64, 2> + ?Sized>(
+pub(crate) fn basis<'a, C: BarycentricCoordinates<f64, 2> + ?Sized>(
     c: &'a C,
     vertex: usize,
 ) -> impl Fn(P2) -> Option<f64> + 'a {
@@ -176,7 +121,7 @@ fn basis<'a, C: BarycentricCoordinates<f64, 2> + ?Sized>(
 
 /// Wachspress coordinates by their rational formula w_i = C_i / (A_{i-1} A_i), evaluated also
 /// where they are not coordinates (concave polygons, outside): poles show as white.
-fn wachspress_rational(v: &[P2], vertex: usize, x: P2) -> Option<f64> {
+pub(crate) fn wachspress_rational(v: &[P2], vertex: usize, x: P2) -> Option<f64> {
     let n = v.len();
     let cr = |a: P2, b: P2| a[0] * b[1] - a[1] * b[0];
     let w: Vec<f64> = (0..n)
@@ -190,26 +135,53 @@ fn wachspress_rational(v: &[P2], vertex: usize, x: P2) -> Option<f64> {
     l.is_finite().then_some(l)
 }
 
+/// `panels` (one image, a row or a grid) with a colour bar for `scale` on the right.
+pub(crate) fn with_bar(
+    cfg: &Config,
+    panels: &Image,
+    scale: &Scale,
+    ticks: &[f64],
+    title: &str,
+) -> Image {
+    let height = (panels.h as f64 * 0.7)
+        .min(cfg.panel as f64 * 1.2)
+        .max(40.0) as usize;
+    let bar = colour_bar(scale, height, ticks, title, cfg.text());
+    let mut out = Image::new(panels.w + bar.w + 6, panels.h.max(bar.h), WHITE);
+    out.blit(panels, 0, 0);
+    out.blit(&bar, panels.w + 2, (out.h - bar.h) / 2);
+    out
+}
+
 /// Figure 2: the signed area A_i of Floater–Hormann–Kós against d_i around a segment.
 pub fn figure_2(cfg: &Config) -> Res {
     let view = View::new(0.0, 0.0, 1.5, cfg.panel);
+    let ts = cfg.text();
     let (a, b) = (p2(-0.6, -0.2), p2(0.6, 0.2));
     let area = move |x: P2| Some(0.5 * ((a - x)[0] * (b - x)[1] - (a - x)[1] * (b - x)[0]));
     let d = move |x: P2| Some(gbc::simplex::facet_d(&[a, b], &x));
-    let mut left = field(view, -0.8, 0.8, 0.1, colorous::RED_BLUE, &|x| {
-        area(x).map(|v| -v)
-    });
-    let mut right = field(view, -1.6, 1.6, 0.1, colorous::RED_BLUE, &|x| {
-        d(x).map(|v| -v)
-    });
+    let scale = Scale::new(-1.5, 3.0, 0.25);
+    let mut left = field(view, &scale, ts, &area);
+    let mut right = field(view, &scale, ts, &d);
     for img in [&mut left, &mut right] {
         draw_edges(img, view, &[a, b], &[[0, 1]], None);
     }
-    save(cfg, "figure02_area_vs_d.png", &row(&[left, right]), "Figure 2: A_i (left, changes sign along the segment's line) and d_i (right, zero only on the segment)")
+    let panels = row(&[
+        titled(&left, "A_i (signed area)", ts),
+        titled(&right, "d_i (Equation 4)", ts),
+    ]);
+    let fig = with_bar(
+        cfg,
+        &panels,
+        &scale,
+        &[-1.5, -1.0, -0.5, 0.0, 1.0, 2.0, 3.0],
+        "value",
+    );
+    save(cfg, "figure02_area_vs_d.png", &fig, "Figure 2: A_i (left, changes sign along the segment's line) and d_i (right, zero only on the segment)")
 }
 
 /// The skeleton of Figure 4 (a stick figure), as vertices and edges.
-fn skeleton() -> (Vec<P2>, Vec<[usize; 2]>) {
+pub(crate) fn skeleton() -> (Vec<P2>, Vec<[usize; 2]>) {
     let v = vec![
         p2(-0.9, 0.55), // 0 left hand
         p2(0.0, 0.45),  // 1 shoulders
@@ -224,23 +196,34 @@ fn skeleton() -> (Vec<P2>, Vec<[usize; 2]>) {
     (v, e)
 }
 
+/// The colour scale of the basis-function figures, and its ticks.
+pub(crate) fn basis_scale() -> (Scale, [f64; 6]) {
+    (
+        Scale::new(-0.5, 1.0, 0.05),
+        [-0.5, -0.25, 0.0, 0.25, 0.5, 1.0],
+    )
+}
+
 /// Figure 5: basis functions of a skeleton control shape (c = 1, beta = 1).
 pub fn figure_5(cfg: &Config) -> Res {
     let (v, e) = skeleton();
+    let ts = cfg.text();
     let c = YanSchaefer::standard(ControlShape::new(v.clone(), e.clone())?)?;
     let view = View::new(0.0, -0.05, 1.3, cfg.panel);
-    let panels: Vec<Image> = [1usize, 3, 0]
+    let (scale, ticks) = basis_scale();
+    let panels: Vec<Image> = [(1usize, "shoulder"), (3, "hip"), (0, "hand")]
         .iter()
-        .map(|&k| {
-            let mut img = field(view, -0.1, 1.0, 0.05, colorous::TURBO, &basis(&c, k));
+        .map(|&(k, name)| {
+            let mut img = field(view, &scale, ts, &basis(&c, k));
             draw_edges(&mut img, view, &v, &e, Some(k));
-            img
+            titled(&img, &format!("λ of the {name} (vertex {k})"), ts)
         })
         .collect();
-    save(cfg, "figure05_skeleton_basis.png", &row(&panels), "Figure 5: basis functions of the shoulder, hip and hand vertices of a skeleton (c = 1, beta = 1)")
+    let fig = with_bar(cfg, &row(&panels), &scale, &ticks, "λ");
+    save(cfg, "figure05_skeleton_basis.png", &fig, "Figure 5: basis functions of the shoulder, hip and hand vertices of a skeleton (c = 1, beta = 1)")
 }
 
-fn convex_polygon() -> Vec<P2> {
+pub(crate) fn convex_polygon() -> Vec<P2> {
     (0..6)
         .map(|k| {
             let t = 2.0 * PI * k as f64 / 6.0 + 0.2;
@@ -249,7 +232,7 @@ fn convex_polygon() -> Vec<P2> {
         .collect()
 }
 
-fn concave_polygon_1() -> Vec<P2> {
+pub(crate) fn concave_polygon_1() -> Vec<P2> {
     vec![
         p2(-0.9, -0.8),
         p2(0.9, -0.8),
@@ -260,7 +243,7 @@ fn concave_polygon_1() -> Vec<P2> {
     ]
 }
 
-fn concave_polygon_2() -> Vec<P2> {
+pub(crate) fn concave_polygon_2() -> Vec<P2> {
     (0..10)
         .map(|k| {
             let t = 2.0 * PI * k as f64 / 10.0 + PI / 2.0;
@@ -274,12 +257,22 @@ fn concave_polygon_2() -> Vec<P2> {
 /// value, and ours with c = 1 and c = |P_i - X| (beta = 1).
 pub fn figure_7(cfg: &Config) -> Res {
     let view = View::new(0.0, 0.0, 1.4, cfg.panel);
+    let ts = cfg.text();
+    let (scale, ticks) = basis_scale();
     let mut rows = Vec::new();
-    for (v, k) in [
+    let names = [
+        ["convex", "hexagon"],
+        ["notched", "square"],
+        ["star", "(10 vertices)"],
+    ];
+    for (r, (v, k)) in [
         (convex_polygon(), 0usize),
         (concave_polygon_1(), 4),
         (concave_polygon_2(), 0),
-    ] {
+    ]
+    .into_iter()
+    .enumerate()
+    {
         let e = cycle(v.len());
         let shape = ControlShape::polygon(v.clone())?;
         let ours1 = YanSchaefer::standard(shape.clone())?;
@@ -292,22 +285,35 @@ pub fn figure_7(cfg: &Config) -> Res {
             &basis(&ours1, k),
             &basis(&oursr, k),
         ];
+        let titles = [
+            "Wachspress (c = 1)",
+            "mean value (c = r_i)",
+            "ours, c = 1",
+            "ours, c = r_i",
+        ];
         let panels: Vec<Image> = fields
             .iter()
-            .map(|f| {
-                let mut img = field(view, -0.2, 1.0, 0.05, colorous::TURBO, *f);
+            .zip(titles)
+            .map(|(f, t)| {
+                let mut img = field(view, &scale, ts, *f);
                 draw_edges(&mut img, view, &v, &e, Some(k));
-                img
+                if r == 0 {
+                    titled(&img, t, ts)
+                } else {
+                    img
+                }
             })
             .collect();
-        rows.push(row(&panels));
+        let all: Vec<&str> = names.iter().flatten().copied().collect();
+        rows.push(row_title(&row(&panels), &names[r], &all, ts));
     }
-    save(cfg, "figure07_basis_comparison.png", &stack(&rows), "Figure 7: rows convex / concave / concave; columns Wachspress, mean value, ours c = 1, ours c = |P_i - X| (beta = 1)")
+    let fig = with_bar(cfg, &stack(&rows), &scale, &ticks, "λ");
+    save(cfg, "figure07_basis_comparison.png", &fig, "Figure 7: rows convex / concave / concave; columns Wachspress, mean value, ours c = 1, ours c = |P_i - X| (beta = 1)")
 }
 
 /// The picture that the 2D deformations carry: a checkerboard with a figure drawn over the
 /// skeleton, so any motion of space is visible.
-fn picture(view: View, body: &[(P2, P2)], head: Option<(P2, f64)>) -> Image {
+pub(crate) fn picture(view: View, body: &[(P2, P2)], head: Option<(P2, f64)>) -> Image {
     let n = view.px;
     let mut img = Image::new(n, n, WHITE);
     for j in 0..n {
@@ -362,7 +368,7 @@ fn picture(view: View, body: &[(P2, P2)], head: Option<(P2, f64)>) -> Image {
 /// Warps `src` (drawn in `view`) by moving the control vertices from `rest` to `moved`:
 /// a grid of points is bound to the coordinates once and re-positioned; each grid triangle is
 /// drawn with the picture's texture. Points where the construction is undefined are dropped.
-fn warp(
+pub(crate) fn warp(
     coords: &dyn BarycentricCoordinates<f64, 2>,
     moved: &[P2],
     src: &Image,
@@ -422,7 +428,7 @@ fn warp(
     img
 }
 
-fn segments(v: &[P2], e: &[[usize; 2]]) -> Vec<(P2, P2)> {
+pub(crate) fn segments(v: &[P2], e: &[[usize; 2]]) -> Vec<(P2, P2)> {
     e.iter().map(|x| (v[x[0]], v[x[1]])).collect()
 }
 
@@ -473,11 +479,12 @@ pub fn figures_9_10(cfg: &Config) -> Res {
     let draw = |img: &mut Image, pts: &[P2]| draw_edges(img, view, pts, &e, None);
     let mut rest = src.clone();
     draw(&mut rest, &v);
-    let mut fig9 = vec![rest.clone()];
+    let ts = cfg.text();
+    let mut fig9 = vec![titled(&rest, "rest", ts)];
     for m in &poses {
         let mut img = warp(&ours, m, &src, view, cfg.grid);
         draw(&mut img, m);
-        fig9.push(img);
+        fig9.push(titled(&img, &format!("pose {}", fig9.len()), ts));
     }
     save(
         cfg,
@@ -490,7 +497,11 @@ pub fn figures_9_10(cfg: &Config) -> Res {
     draw(&mut mvimg, &poses[0]);
     let mut ourimg = warp(&ours, &poses[0], &src, view, cfg.grid);
     draw(&mut ourimg, &poses[0]);
-    save(cfg, "figure10_mean_value_vs_ours.png", &row(&[rest, mvimg, ourimg]), "Figure 10: rest pose; mean value coordinates on the skeleton's walk (only the head triangle acts); ours")
+    save(cfg, "figure10_mean_value_vs_ours.png", &row(&[
+        titled(&rest, "rest", ts),
+        titled(&mvimg, "mean value (closed walk)", ts),
+        titled(&ourimg, "ours", ts),
+    ]), "Figure 10: rest pose; mean value coordinates on the skeleton's walk (only the head triangle acts); ours")
 }
 
 /// Figure 12: one deformation of an open control polyline with beta = 1, 1.5, 2.
@@ -519,12 +530,13 @@ pub fn figure_12(cfg: &Config) -> Res {
     let mut panels = Vec::new();
     let mut rest = src.clone();
     draw_edges(&mut rest, view, &v, &e, None);
-    panels.push(rest);
+    let ts = cfg.text();
+    panels.push(titled(&rest, "rest", ts));
     for beta in [1.0, 1.5, 2.0] {
         let c = YanSchaefer::new(ControlShape::polyline(v.clone())?, beta, Weighting::Unit)?;
         let mut img = warp(&c, &moved, &src, view, cfg.grid);
         draw_edges(&mut img, view, &moved, &e, None);
-        panels.push(img);
+        panels.push(titled(&img, &format!("β = {beta}"), ts));
     }
     save(
         cfg,
@@ -534,7 +546,7 @@ pub fn figure_12(cfg: &Config) -> Res {
     )
 }
 
-fn dart() -> Vec<P2> {
+pub(crate) fn dart() -> Vec<P2> {
     vec![p2(0.0, 0.9), p2(-1.0, -0.7), p2(0.0, 0.55), p2(1.0, -0.7)]
 }
 
@@ -542,26 +554,35 @@ fn dart() -> Vec<P2> {
 /// polygon: Wachspress, mean value, ours (c = 1, beta = 1).
 pub fn figure_13(cfg: &Config) -> Res {
     let view = View::new(0.0, 0.0, 1.6, cfg.panel);
+    let ts = cfg.text();
     let v = dart();
     let e = cycle(v.len());
     let k = 2;
     let mv = MeanValue2d::new(v.clone())?;
     let ours = YanSchaefer::standard(ControlShape::polygon(v.clone())?)?;
     let vw = v.clone();
-    let fields: [&dyn Fn(P2) -> Option<f64>; 3] = [
-        &move |x| wachspress_rational(&vw, k, x),
-        &basis(&mv, k),
-        &basis(&ours, k),
+    let fields: [(&Field, &str); 3] = [
+        (&move |x| wachspress_rational(&vw, k, x), "Wachspress"),
+        (&basis(&mv, k), "mean value"),
+        (&basis(&ours, k), "ours (c = 1, β = 1)"),
     ];
+    let scale = Scale::new(-2.0, 2.0, 0.1);
     let panels: Vec<Image> = fields
         .iter()
-        .map(|f| {
-            let mut img = field(view, -1.0, 2.0, 0.1, colorous::TURBO, *f);
+        .map(|(f, t)| {
+            let mut img = field(view, &scale, ts, *f);
             draw_edges(&mut img, view, &v, &e, Some(k));
-            img
+            titled(&img, t, ts)
         })
         .collect();
-    save(cfg, "figure13_degenerate_concave.png", &row(&panels), "Figure 13: inner vertex of a nearly degenerate concave polygon: Wachspress, mean value, ours")
+    let fig = with_bar(
+        cfg,
+        &row(&panels),
+        &scale,
+        &[-2.0, -1.0, 0.0, 1.0, 2.0],
+        "λ",
+    );
+    save(cfg, "figure13_degenerate_concave.png", &fig, "Figure 13: inner vertex of a nearly degenerate concave polygon: Wachspress, mean value, ours")
 }
 
 /// Figure 14: three control polygons deformed, mean value beside ours (c = 1, beta = 1).
@@ -588,7 +609,17 @@ pub fn figure_14(cfg: &Config) -> Res {
         draw_edges(&mut a, view, &m, &e, None);
         let mut b = warp(&ours, &m, &src, view, cfg.grid);
         draw_edges(&mut b, view, &m, &e, None);
-        rows.push(row(&[rest, a, b]));
+        let ts = cfg.text();
+        let panels = [rest, a, b];
+        rows.push(if rows.is_empty() {
+            row(&[
+                titled(&panels[0], "rest", ts),
+                titled(&panels[1], "mean value", ts),
+                titled(&panels[2], "ours", ts),
+            ])
+        } else {
+            row(&panels)
+        });
     }
     save(cfg, "figure14_polygon_deformations.png", &stack(&rows), "Figure 14: rest, mean value, ours, for a convex, a concave and the nearly degenerate polygon")
 }
@@ -597,15 +628,15 @@ pub fn figure_14(cfg: &Config) -> Res {
 // 3D
 
 /// A camera: yaw and pitch, orthographic, fitted to a box of half-size `half`.
-struct Camera {
-    yaw: f64,
-    pitch: f64,
-    half: f64,
-    px: usize,
+pub(crate) struct Camera {
+    pub yaw: f64,
+    pub pitch: f64,
+    pub half: f64,
+    pub px: usize,
 }
 
 impl Camera {
-    fn view(&self, p: &P3) -> [f64; 3] {
+    pub fn view(&self, p: &P3) -> [f64; 3] {
         let (cy, sy) = (self.yaw.cos(), self.yaw.sin());
         let (cp, sp) = (self.pitch.cos(), self.pitch.sin());
         let x = cy * p[0] + sy * p[1];
@@ -615,38 +646,64 @@ impl Camera {
         let up = sp * y0 + cp * z;
         [x, up, y]
     }
-    fn project(&self, p: &P3) -> [f64; 3] {
+    pub fn project(&self, p: &P3) -> [f64; 3] {
         let v = self.view(p);
         let s = self.px as f64 / (2.0 * self.half);
         [(v[0] + self.half) * s, (self.half - v[1]) * s, v[2]]
     }
 }
 
-fn render(
+/// A triangle mesh to draw: positions, triangles and one colour per triangle.
+pub(crate) struct Mesh<'a> {
+    pub pts: &'a [P3],
+    pub tris: &'a [[usize; 3]],
+    pub colours: Vec<Rgb>,
+}
+
+impl Camera {
+    fn layer(&self, m: &Mesh) -> crate::raster::Layer {
+        let projected: Vec<[f64; 3]> = m.pts.iter().map(|p| self.project(p)).collect();
+        let normals: Vec<[f64; 3]> = m
+            .tris
+            .iter()
+            .map(|t| {
+                let v: Vec<[f64; 3]> = t.iter().map(|&i| self.view(&m.pts[i])).collect();
+                let a = P3::from([v[1][0] - v[0][0], v[1][1] - v[0][1], v[1][2] - v[0][2]]);
+                let b = P3::from([v[2][0] - v[0][0], v[2][1] - v[0][1], v[2][2] - v[0][2]]);
+                let n = a.cross(&b).normalize();
+                [n[0], n[1], n[2]]
+            })
+            .collect();
+        render_layer(self.px, self.px, &projected, &normals, m.tris, &m.colours)
+    }
+}
+
+/// Renders an opaque mesh, optionally seen through a glass mesh (its nearest surface mixed in
+/// at 40%), then lines on top: `(a, b, colour, width in pixels)`.
+pub(crate) fn render(
     cam: &Camera,
-    mesh: &[P3],
-    tris: &[[usize; 3]],
-    wire: &[P3],
-    wire_edges: &[[usize; 2]],
-    colour: Rgb,
+    opaque: &Mesh,
+    glass: Option<&Mesh>,
+    lines: &[(P3, P3, Rgb, f64)],
 ) -> Image {
     let mut img = Image::new(cam.px, cam.px, WHITE);
-    let projected: Vec<[f64; 3]> = mesh.iter().map(|p| cam.project(p)).collect();
-    let normals: Vec<[f64; 3]> = tris
-        .iter()
-        .map(|t| {
-            let v: Vec<[f64; 3]> = t.iter().map(|&i| cam.view(&mesh[i])).collect();
-            let a = P3::from([v[1][0] - v[0][0], v[1][1] - v[0][1], v[1][2] - v[0][2]]);
-            let b = P3::from([v[2][0] - v[0][0], v[2][1] - v[0][1], v[2][2] - v[0][2]]);
-            let n = a.cross(&b).normalize();
-            [n[0], n[1], n[2]]
-        })
-        .collect();
-    render_mesh(&mut img, &projected, &normals, tris, colour);
-    let w = (cam.px as f64 / 300.0).max(1.0);
-    for e in wire_edges {
-        let (a, b) = (cam.project(&wire[e[0]]), cam.project(&wire[e[1]]));
-        img.line((a[0], a[1]), (b[0], b[1]), w, Rgb(30, 30, 90));
+    let solid = cam.layer(opaque);
+    let clear = glass.map(|g| cam.layer(g));
+    for k in 0..img.px.len() {
+        let s = solid.colour[k];
+        let g = clear
+            .as_ref()
+            .and_then(|c| c.colour[k].map(|col| (col, c.depth[k])));
+        img.px[k] = match (s, g) {
+            (Some(s), Some((g, gd))) if gd < solid.depth[k] => mix(s, g, 0.4),
+            (Some(s), _) => s,
+            (None, Some((g, _))) => mix(WHITE, g, 0.75),
+            (None, None) => WHITE,
+        };
+    }
+    for (a, b, c, w) in lines {
+        let (a, b) = (cam.project(a), cam.project(b));
+        img.line((a[0], a[1]), (b[0], b[1]), *w, *c);
     }
     img
 }
@@ -691,22 +748,22 @@ impl Scene3<'_> {
     /// Writes `png` (before and after side by side) and `obj` (the deformed mesh).
     fn save(&self, cfg: &Config, png: &str, obj: &str, what: &str) -> Res {
         let edges = edges_of(self.control_tris);
-        let a = render(
-            &self.cam,
-            self.mesh,
-            self.tris,
-            self.control,
-            &edges,
-            self.colour,
-        );
-        let b = render(
-            &self.cam,
-            self.deformed,
-            self.tris,
-            self.moved,
-            &edges,
-            self.colour,
-        );
+        let w = (self.cam.px as f64 / 300.0).max(1.0);
+        let draw = |mesh: &[P3], control: &[P3]| {
+            let lines: Vec<(P3, P3, Rgb, f64)> = edges
+                .iter()
+                .map(|e| (control[e[0]], control[e[1]], Rgb(30, 30, 90), w))
+                .collect();
+            let m = Mesh {
+                pts: mesh,
+                tris: self.tris,
+                colours: vec![self.colour; self.tris.len()],
+            };
+            render(&self.cam, &m, None, &lines)
+        };
+        let ts = (self.cam.px as f64 / 160.0).max(1.0);
+        let a = titled(&draw(self.mesh, self.control), "rest", ts);
+        let b = titled(&draw(self.deformed, self.moved), "deformed", ts);
         save(cfg, png, &row(&[a, b]), what)?;
         write_obj(cfg, obj, self.deformed, self.tris)
     }
@@ -848,21 +905,74 @@ pub fn figure_11(cfg: &Config) -> Res {
         })
         .collect();
     let deformed = deform3(&ys, &mesh, &moved)?;
+    let ts = cfg.text();
+    let fin_colours: Vec<Rgb> = (0..stris.len())
+        .map(|t| mix(PALETTE[t / (2 * k)], WHITE, 0.25))
+        .collect();
+    let w = (cfg.panel as f64 / 200.0).max(1.0);
+    // The spine (every edge in three triangles) thick and dark; the fins' outer edges thin.
+    let lines = |pts: &[P3]| -> Vec<(P3, P3, Rgb, f64)> {
+        let mut l: Vec<(P3, P3, Rgb, f64)> = (0..k)
+            .map(|i| (pts[i], pts[i + 1], BLACK, 2.5 * w))
+            .collect();
+        for t in &stris {
+            for e in [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]] {
+                if e[0] > k || e[1] > k {
+                    l.push((pts[e[0]], pts[e[1]], Rgb(60, 60, 60), 0.6 * w));
+                }
+            }
+        }
+        l
+    };
     let cam = Camera {
         yaw: 0.3,
         pitch: 0.25,
         half: 1.8,
         px: cfg.panel,
     };
-    let scene = Scene3 {
-        cam,
-        mesh: &mesh,
-        deformed: &deformed,
+    let tube = |pts| Mesh {
+        pts,
         tris: &tris,
-        control: &sheet,
-        moved: &moved,
-        control_tris: &stris,
-        colour: Rgb(170, 200, 140),
+        colours: vec![Rgb(170, 200, 140); tris.len()],
     };
-    scene.save(cfg, "figure11_sheet_deformation.png", "figure11_deformed.obj", "Figure 11: a tube around a non-manifold sheet (three fins on one spine), bent by bending the sheet (ours, beta = 2)")
+    let fins = |pts| Mesh {
+        pts,
+        tris: &stris,
+        colours: fin_colours.clone(),
+    };
+    let rest = render(
+        &cam,
+        &fins(&sheet[..]),
+        Some(&tube(&mesh[..])),
+        &lines(&sheet),
+    );
+    let bent = render(
+        &cam,
+        &fins(&moved[..]),
+        Some(&tube(&deformed[..])),
+        &lines(&moved),
+    );
+    let top = Camera {
+        yaw: -0.35,
+        pitch: 1.05,
+        half: 1.1,
+        px: cfg.panel,
+    };
+    let mut sheet_only = render(&top, &fins(&sheet[..]), None, &lines(&sheet));
+    font::label(
+        &mut sheet_only,
+        cfg.panel as f64 / 2.0,
+        cfg.panel as f64 - 8.0 * ts,
+        "spine: 3 triangles per edge",
+        ts,
+        Align::Centre,
+        INK,
+    );
+    let fig = row(&[
+        titled(&sheet_only, "the sheet alone", ts),
+        titled(&rest, "rest (tube as glass)", ts),
+        titled(&bent, "the sheet bent", ts),
+    ]);
+    save(cfg, "figure11_sheet_deformation.png", &fig, "Figure 11: a tube around a non-manifold sheet (three fins on one spine), bent by bending the sheet (ours, beta = 2)")?;
+    write_obj(cfg, "figure11_deformed.obj", &deformed, &tris)
 }
