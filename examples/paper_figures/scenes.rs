@@ -216,7 +216,7 @@ pub fn figure_5(cfg: &Config) -> Res {
         .map(|&(k, name)| {
             let mut img = field(view, &scale, ts, &basis(&c, k));
             draw_edges(&mut img, view, &v, &e, Some(k));
-            titled(&img, &format!("λ of the {name} (vertex {k})"), ts)
+            titled(&img, &format!("{name} (vertex {k})"), ts)
         })
         .collect();
     let fig = with_bar(cfg, &row(&panels), &scale, &ticks, "λ");
