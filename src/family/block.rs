@@ -9,23 +9,17 @@
 //! rescaled evaluation, a custom `c` that fails — is reported to the caller, who evaluates that
 //! point alone.
 
-use super::formulas::{
-    accumulate_pair, builtin_c, centre_distance, centre_reference, facet_height_and_d, pair_weight,
-    ridge_distance, smallest_product,
-};
+use super::formulas::{builtin_c, pair_weight};
 use super::weighting::PairC;
 use super::YanSchaefer;
 use crate::kernel::{self, BlockKernel};
 use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
-use crate::num::{Mask, Num};
-use crate::tolerance::largest_finite;
+use crate::num::Num;
 use crate::{Point, Real};
 
 impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
     fn block_scratch_len(&self) -> usize {
-        let g = &self.geometry;
-        let v = self.shape.vertices().len();
-        v * N + 2 * g.ridges.len() + 2 * g.facets.len() + v
+        self.point_data_len() + self.shape.vertices().len()
     }
 
     #[inline(always)]
@@ -35,68 +29,24 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
         rows: [&mut [T]; LANES],
         scratch: &mut [Lanes<T>],
     ) -> u32 {
-        let g = &self.geometry;
         let nv = self.shape.vertices().len();
-        let (nr, nf) = (g.ridges.len(), g.facets.len());
         let redo = kernel::unusable_lanes(x, &rows, nv);
         if redo == ALL_LANES || scratch.len() != self.block_scratch_len() {
             return ALL_LANES;
         }
-        let (diffs, rest) = scratch.split_at_mut(nv * N);
-        let (diffs, _) = diffs.as_chunks_mut::<N>();
-        let (rho, rest) = rest.split_at_mut(nr);
-        let (centre, rest) = rest.split_at_mut(nr);
-        let (heights, rest) = rest.split_at_mut(nf);
-        let (dvals, acc) = rest.split_at_mut(nf);
-
-        // X - P, scaled; a lane at a vertex is evaluated alone.
-        let mut at_vertex = LaneMask::splat(false);
-        for (d, v) in diffs.iter_mut().zip(self.shape.vertices()) {
-            let mut zero = LaneMask::splat(true);
-            for (c, dc) in d.iter_mut().enumerate() {
-                *dc = Lanes(std::array::from_fn(|i| (x[i][c] - v[c]) * self.inv_scale));
-                zero = zero & dc.eq(Lanes::zero());
-            }
-            at_vertex = at_vertex | zero;
-        }
-        let diffs = &*diffs;
-
-        // One distance per ridge (to its affine hull, and to its centroid if c needs it).
-        for (r, out) in g.ridges.iter().zip(rho.iter_mut()) {
-            *out = ridge_distance(r, &diffs[r.origin]);
-        }
-        if self.c.distance_power().is_some() {
-            for ((r, out), rh) in g.ridges.iter().zip(centre.iter_mut()).zip(rho.iter()) {
-                *out = centre_distance(r, &diffs[r.origin], *rh);
-            }
-        }
-
-        // Per facet: its height h and d (cancellation-free), and the smallest d.
-        let largest = largest_finite::<T>();
-        let mut dmin = Lanes::splat(largest);
-        for ((f, h_out), d_out) in g
-            .facets
-            .iter()
-            .zip(heights.iter_mut())
-            .zip(dvals.iter_mut())
-        {
-            let (h, d) = facet_height_and_d(f, |v| &diffs[v], |r| rho[r]);
-            (*h_out, *d_out) = (h, d);
-            dmin = dmin.min(d);
-        }
+        let (mut s, acc) = self.point_data(scratch);
+        // A lane at a vertex or on a facet is evaluated alone.
+        let coords = std::array::from_fn(|c| Lanes(x.map(|p| p[c])));
+        let (at_vertex, dmin) = self.per_point(coords, &mut s);
         let mut redo = redo | (at_vertex | dmin.le(Lanes::splat(self.on_facet))).bits();
         if redo == ALL_LANES {
             return redo;
         }
-
         // The weights: rescaled by the smallest d1 d2 (and, for c = r^alpha, the extreme r).
-        let c_ref = centre_reference(&self.c, &g.pairs, |r| centre[r], largest);
-        let qmin = smallest_product(&g.pairs, |f| dvals[f], largest);
-        acc.iter_mut().for_each(|a| *a = Lanes::zero());
-        let mut total = Lanes::zero();
+        let (c_ref, qmin) = self.rescaling(&s);
         let mut failed = 0u32;
-        for p in &g.pairs {
-            let c = builtin_c(&self.c, centre[p.ridge], c_ref).unwrap_or_else(|| {
+        let total = self.sweep(&s, acc, |_, p| {
+            let c = builtin_c(&self.c, s.centre[p.ridge], c_ref).unwrap_or_else(|| {
                 let PairC::Custom(f) = &self.c else {
                     return Lanes::one();
                 };
@@ -110,17 +60,9 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
                     }
                 }))
             });
-            let w = pair_weight(
-                c,
-                self.fall_off,
-                qmin,
-                dvals[p.facets[0]],
-                dvals[p.facets[1]],
-            );
-            total = total + accumulate_pair(p, w, |f| heights[f], &diffs[p.apex[0]], acc);
-        }
+            pair_weight(c, self.fall_off, qmin, s.d[p.facets[0]], s.d[p.facets[1]])
+        });
         redo |= failed;
-
         // Normalize, as the one-point path does.
         let usable = !LaneMask::from_bits(redo) & total.gt(Lanes::zero()) & total.is_finite();
         redo | kernel::write_rows(rows, acc, total, usable, |a, inv, _| a * inv)

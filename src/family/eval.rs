@@ -2,114 +2,63 @@
 //! (exact values at vertices and on facets), the weights rescaled by the smallest `d1 d2`, the
 //! log-domain fallback for the extreme range, and the unscaled homogeneous weights.
 
-use super::formulas::{
-    accumulate_pair, builtin_c, centre_distance, centre_reference, facet_height_and_d, pair_weight,
-    ridge_distance, smallest_product,
-};
+use super::build::Pair;
+use super::formulas::{builtin_c, pair_weight};
+use super::passes::PointData;
 use super::weighting::PairC;
 use super::YanSchaefer;
-use crate::coordinates::{BarycentricCoordinates, Workspace};
+use crate::coordinates::Workspace;
 use crate::error::EvalError;
 use crate::located::{unit_coordinates, Location};
 use crate::tolerance::largest_finite;
 use crate::{Point, Real};
 
-/// Per-point quantities of the generic path: a distance per ridge (to its affine hull and to
-/// its centroid), a height and `d` per facet, a log-weight per pair (fallback only).
-pub(super) struct Scratch<'a, T> {
-    pub rho: &'a mut [T],
-    pub centre: &'a mut [T],
-    pub heights: &'a mut [T],
-    pub d: &'a mut [T],
-    pub logs: &'a mut [T],
-}
-
-/// The vertex difference as the formulas take it.
+/// The point's coordinates as the formulas take them.
 #[inline(always)]
-fn coords<T: Real, const N: usize>(p: &Point<T, N>) -> &[T; N] {
-    &p.data.0[0]
+fn coords<T: Real, const N: usize>(p: &Point<T, N>) -> [T; N] {
+    p.data.0[0]
 }
 
 impl<T: Real, const N: usize> YanSchaefer<T, N> {
+    /// The scalars the one-point path needs: the per-point quantities and a log-weight per
+    /// pair (for the fallback).
     pub(super) fn scratch_len(&self) -> usize {
-        let g = &self.geometry;
-        2 * g.ridges.len() + 2 * g.facets.len() + g.pairs.len()
+        self.point_data_len() + self.geometry.pairs.len()
     }
 
-    /// The per-point scratch of the generic path, split by meaning.
-    pub(super) fn split<'a>(&self, scalars: &'a mut [T]) -> Scratch<'a, T> {
-        let (nr, nf) = (self.geometry.ridges.len(), self.geometry.facets.len());
-        let (rho, rest) = scalars.split_at_mut(nr);
-        let (centre, rest) = rest.split_at_mut(nr);
-        let (heights, rest) = rest.split_at_mut(nf);
-        let (d, logs) = rest.split_at_mut(nf);
-        Scratch {
-            rho,
-            centre,
-            heights,
-            d,
-            logs,
-        }
-    }
-
-    /// Fills the per-point quantities: differences, ridge distances, facet heights and `d`.
-    /// Returns where the point is: at a vertex (hit exactly), on the active facet with the
-    /// smallest `d` (if that `d` is at most the on-facet tolerance; the index is into the
-    /// active facets), or off the boundary.
-    fn prepare(&self, x: &Point<T, N>, diffs: &mut [Point<T, N>], scalars: &mut [T]) -> Location {
-        for (d, v) in diffs.iter_mut().zip(self.shape.vertices()) {
-            *d = (x - v) * self.inv_scale;
-        }
-        for &v in &self.geometry.boundary_vertices {
-            if diffs[v].iter().all(|c| *c == T::zero()) {
+    /// Fills the per-point quantities and returns where the point is: at a vertex of an
+    /// active facet (hit exactly), on the active facet with the smallest `d` (if that `d` is at
+    /// most the on-facet tolerance; the index is into the active facets), or off the boundary.
+    fn prepare(&self, x: &Point<T, N>, s: &mut PointData<'_, T, N>) -> Location {
+        let (at_vertex, dmin) = self.per_point(coords(x), s);
+        if at_vertex {
+            let zero = |v: usize| s.diffs[v].iter().all(|c| *c == T::zero());
+            if let Some(&v) = self.geometry.boundary_vertices.iter().find(|&&v| zero(v)) {
                 return Location::Vertex(v);
             }
         }
-        let Scratch {
-            rho,
-            centre,
-            heights,
-            d: dvals,
-            ..
-        } = self.split(scalars);
-        let diff = |v: usize| coords(&diffs[v]);
-        for (r, out) in self.geometry.ridges.iter().zip(rho.iter_mut()) {
-            *out = ridge_distance(r, diff(r.origin));
-        }
-        if self.c.distance_power().is_some() {
-            for ((r, out), rh) in self
-                .geometry
-                .ridges
-                .iter()
-                .zip(centre.iter_mut())
-                .zip(rho.iter())
-            {
-                *out = centre_distance(r, diff(r.origin), *rh);
+        if dmin <= self.on_facet {
+            // The first facet with the smallest d.
+            if let Some(f) = s.d.iter().position(|d| *d == dmin) {
+                return Location::Facet(f);
             }
         }
-        let mut best = (0usize, largest_finite::<T>());
-        for (fi, f) in self.geometry.facets.iter().enumerate() {
-            let (h, d) = facet_height_and_d(f, diff, |r| rho[r]);
-            heights[fi] = h;
-            dvals[fi] = d;
-            if d < best.1 {
-                best = (fi, d);
-            }
-        }
-        if best.1 <= self.on_facet {
-            Location::Facet(best.0)
-        } else {
-            Location::Off
-        }
+        Location::Off
     }
 
     /// Barycentric coordinates of `x` in an active facet, from the in-plane face distances.
-    fn facet_coordinates(&self, fi: usize, diffs: &[Point<T, N>], out: &mut [T]) {
+    fn facet_coordinates(&self, fi: usize, s: &PointData<'_, T, N>, out: &mut [T]) {
         let f = &self.geometry.facets[fi];
         let mut total = T::zero();
         let mut vals = [T::zero(); N];
         for (val, face) in vals.iter_mut().zip(&f.faces) {
-            *val = face.k * face.inward.dot(&diffs[face.reference]);
+            let d = &s.diffs[face.reference];
+            *val = face.k
+                * face
+                    .inward
+                    .iter()
+                    .zip(d)
+                    .fold(T::zero(), |a, (x, y)| a + *x * *y);
             total += *val;
         }
         out.iter_mut().for_each(|o| *o = T::zero());
@@ -120,11 +69,10 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
 
     /// The pair's `c`: the built-in weight relative to `c_ref`, or the user's function (an
     /// error unless finite and positive).
-    fn pair_c(&self, pair: usize, x: &Point<T, N>, centre: T, c_ref: T) -> Result<T, EvalError> {
+    fn pair_c(&self, p: &Pair<T, N>, x: &Point<T, N>, centre: T, c_ref: T) -> Result<T, EvalError> {
         if let Some(c) = builtin_c(&self.c, centre, c_ref) {
             return Ok(c);
         }
-        let p = &self.geometry.pairs[pair];
         match &self.c {
             PairC::Custom(f) => {
                 let c = f(p.source, x);
@@ -138,23 +86,22 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         }
     }
 
-    /// Adds `omega_p V_p^j` into `out` (zeroed here) for every pair, with `omega(pair index)`;
-    /// returns `W = sum omega_p Vol(S_p)`.
-    fn accumulate(
+    /// [`Self::sweep`] with a weight that may fail: the first error, if any.
+    fn try_sweep(
         &self,
-        diffs: &[Point<T, N>],
-        heights: &[T],
+        s: &PointData<'_, T, N>,
         out: &mut [T],
-        mut omega: impl FnMut(usize) -> Result<T, EvalError>,
+        mut omega: impl FnMut(usize, &Pair<T, N>) -> Result<T, EvalError>,
     ) -> Result<T, EvalError> {
-        out.iter_mut().for_each(|o| *o = T::zero());
-        let mut total = T::zero();
-        for (pi, p) in self.geometry.pairs.iter().enumerate() {
-            let w = omega(pi)?;
-            let da = coords(&diffs[p.apex[0]]);
-            total += accumulate_pair(p, w, |f| heights[f], da, out);
-        }
-        Ok(total)
+        let mut error = None;
+        let total = self.sweep(s, out, |pi, p| match omega(pi, p) {
+            Ok(w) => w,
+            Err(e) => {
+                error.get_or_insert(e);
+                T::one()
+            }
+        });
+        error.map_or(Ok(total), Err)
     }
 
     fn normalize(out: &mut [T], total: T) -> bool {
@@ -172,10 +119,10 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
 
     /// Writes the boundary coordinates for `location` (from [`Self::prepare`]) into `out`;
     /// whether the point is on the boundary.
-    fn boundary(&self, location: Location, diffs: &[Point<T, N>], out: &mut [T]) -> bool {
+    fn boundary(&self, location: Location, s: &PointData<'_, T, N>, out: &mut [T]) -> bool {
         match location {
             Location::Vertex(v) => unit_coordinates(out, v),
-            Location::Facet(f) => self.facet_coordinates(f, diffs, out),
+            Location::Facet(f) => self.facet_coordinates(f, s, out),
             Location::Off => return false,
         }
         true
@@ -189,19 +136,15 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         workspace: &mut Workspace<T, N>,
         out: &mut [T],
     ) -> Result<(), EvalError> {
-        let (diffs, scalars) = workspace.buffers(self.vertex_count(), self.scratch_len());
-        let location = self.prepare(x, diffs, scalars);
-        if self.boundary(location, diffs, out) {
+        let (_, scalars) = workspace.buffers(0, self.scratch_len());
+        let (mut s, logs) = self.point_data(scalars);
+        let location = self.prepare(x, &mut s);
+        if self.boundary(location, &s, out) {
             return Ok(());
         }
-        let s = self.split(scalars);
-        let pairs = &self.geometry.pairs;
-        let largest = largest_finite::<T>();
-        let c_ref = centre_reference(&self.c, pairs, |r| s.centre[r], largest);
-        let qmin = smallest_product(pairs, |f| s.d[f], largest);
-        let total = self.accumulate(diffs, s.heights, out, |pi| {
-            let p = &pairs[pi];
-            let c = self.pair_c(pi, x, s.centre[p.ridge], c_ref)?;
+        let (c_ref, qmin) = self.rescaling(&s);
+        let total = self.try_sweep(&s, out, |_, p| {
+            let c = self.pair_c(p, x, s.centre[p.ridge], c_ref)?;
             Ok(pair_weight(
                 c,
                 self.fall_off,
@@ -214,14 +157,14 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             return Ok(());
         }
         // Extreme range: recompute the weights in the log domain.
-        let mut lmax = -largest;
-        for (pi, (p, l)) in pairs.iter().zip(s.logs.iter_mut()).enumerate() {
-            let c = self.pair_c(pi, x, s.centre[p.ridge], c_ref)?;
+        let mut lmax = -largest_finite::<T>();
+        for (p, l) in self.geometry.pairs.iter().zip(logs.iter_mut()) {
+            let c = self.pair_c(p, x, s.centre[p.ridge], c_ref)?;
             *l = c.ln() - self.beta * (s.d[p.facets[0]].ln() + s.d[p.facets[1]].ln());
             lmax = lmax.max(*l);
         }
-        let logs = &*s.logs;
-        let total = self.accumulate(diffs, s.heights, out, |pi| Ok((logs[pi] - lmax).exp()))?;
+        let logs = &*logs;
+        let total = self.sweep(&s, out, |pi, _| (logs[pi] - lmax).exp());
         if Self::normalize(out, total) {
             Ok(())
         } else {
@@ -236,25 +179,23 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         workspace: &mut Workspace<T, N>,
         out: &mut [T],
     ) -> Result<T, EvalError> {
-        let (diffs, scalars) = workspace.buffers(self.vertex_count(), self.scratch_len());
-        let location = match self.prepare(x, diffs, scalars) {
+        let (_, scalars) = workspace.buffers(0, self.scratch_len());
+        let (mut s, _) = self.point_data(scalars);
+        let location = match self.prepare(x, &mut s) {
             Location::Facet(f) => Location::Facet(self.geometry.facets[f].source),
             other => other,
         };
         if let Some(error) = location.boundary_error(|v| self.facet_of_vertex(v)) {
             return Err(error);
         }
-        let s = self.split(scalars);
-        let pairs = &self.geometry.pairs;
         // Undo the scaling by L: d ~ L^(N-1), V ~ L^N, c ~ L^alpha.
         let d_unit = self.scale.powi(N as i32 - 1);
         let c_ref = match self.c {
             PairC::Distance(_) => T::one() / self.scale,
             _ => T::one(),
         };
-        self.accumulate(diffs, s.heights, out, |pi| {
-            let p = &pairs[pi];
-            let c = self.pair_c(pi, x, s.centre[p.ridge], c_ref)?;
+        self.try_sweep(&s, out, |_, p| {
+            let c = self.pair_c(p, x, s.centre[p.ridge], c_ref)?;
             let q = s.d[p.facets[0]] * d_unit * s.d[p.facets[1]] * d_unit;
             Ok(c / q.powf(self.beta))
         })?;

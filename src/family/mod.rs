@@ -18,6 +18,8 @@
 //! - [`build`]: what is precomputed per ridge, facet and pair;
 //! - [`formulas`]: the per-point formulas (`d`, the pair weight, the accumulation), generic
 //!   over the number type;
+//! - [`passes`]: the per-point quantities and the sweep over the pairs, generic over the
+//!   number type;
 //! - [`eval`]: the one-point evaluation (boundary, rescaling, log-domain fallback, raw weights);
 //! - [`block`]: the same for four points at a time;
 //! - [`planar`]: the 2D fast paths.
@@ -40,6 +42,7 @@ mod block;
 mod build;
 mod eval;
 mod formulas;
+mod passes;
 pub(crate) mod planar;
 mod weighting;
 

@@ -4,6 +4,7 @@ pub mod dd;
 mod accuracy;
 mod batch;
 mod boundary;
+mod boundary_reports;
 mod classic;
 mod deform;
 mod errors;

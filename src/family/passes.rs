@@ -1,0 +1,134 @@
+//! The two passes of the family's generic evaluation, written once over [`Num`] and run by the
+//! one-point path ([`super::eval`], `V = T`) and the block kernel ([`super::block`],
+//! `V = Lanes<T>`):
+//!
+//! 1. [`YanSchaefer::per_point`]: the vertex differences, one distance per ridge (to its affine
+//!    hull, and to its centre if `c` needs it), a height and `d` per facet;
+//! 2. [`YanSchaefer::sweep`]: one sweep over the pairs, accumulating `omega_p V_p^j` and `W`.
+
+use super::build::Pair;
+use super::formulas::{
+    accumulate_pair, centre_distance, centre_reference, facet_height_and_d, ridge_distance,
+    smallest_product,
+};
+use super::YanSchaefer;
+use crate::num::{Mask, Num};
+use crate::tolerance::largest_finite;
+use crate::Real;
+
+/// The per-point quantities of the generic path, for one point or a block of points.
+pub(super) struct PointData<'a, V, const N: usize> {
+    /// `(X - P_v) / L` per vertex.
+    pub diffs: &'a mut [[V; N]],
+    /// Per ridge: the distance to its affine hull and (for `c = r^alpha`) to its centre.
+    pub rho: &'a mut [V],
+    pub centre: &'a mut [V],
+    /// Per active facet: its height and `d`.
+    pub heights: &'a mut [V],
+    pub d: &'a mut [V],
+}
+
+impl<T: Real, const N: usize> YanSchaefer<T, N> {
+    /// The length of the scratch [`Self::point_data`] splits, in values of `V`.
+    pub(super) fn point_data_len(&self) -> usize {
+        let g = &self.geometry;
+        N * self.shape.vertices().len() + 2 * g.ridges.len() + 2 * g.facets.len()
+    }
+
+    /// Splits `scratch` (at least [`Self::point_data_len`] long) into the per-point quantities;
+    /// returns the rest.
+    pub(super) fn point_data<'a, V>(
+        &self,
+        scratch: &'a mut [V],
+    ) -> (PointData<'a, V, N>, &'a mut [V]) {
+        let g = &self.geometry;
+        let (nv, nr, nf) = (self.shape.vertices().len(), g.ridges.len(), g.facets.len());
+        let (diffs, rest) = scratch.split_at_mut(nv * N);
+        let (diffs, _) = diffs.as_chunks_mut::<N>();
+        let (rho, rest) = rest.split_at_mut(nr);
+        let (centre, rest) = rest.split_at_mut(nr);
+        let (heights, rest) = rest.split_at_mut(nf);
+        let (d, rest) = rest.split_at_mut(nf);
+        let data = PointData {
+            diffs,
+            rho,
+            centre,
+            heights,
+            d,
+        };
+        (data, rest)
+    }
+
+    /// Fills `s` for the point `x` (its coordinates, one value of `V` each): returns the mask
+    /// of points exactly at a vertex (any vertex) and the smallest `d` over the active facets.
+    #[inline(always)]
+    pub(super) fn per_point<V: Num<Scalar = T>>(
+        &self,
+        x: [V; N],
+        s: &mut PointData<'_, V, N>,
+    ) -> (V::Mask, V) {
+        let g = &self.geometry;
+        let inv_scale = V::splat(self.inv_scale);
+        let mut at_vertex = V::Mask::splat(false);
+        for (d, v) in s.diffs.iter_mut().zip(self.shape.vertices()) {
+            let mut zero = V::Mask::splat(true);
+            for (c, dc) in d.iter_mut().enumerate() {
+                *dc = (x[c] - V::splat(v[c])) * inv_scale;
+                zero = zero & dc.eq(V::zero());
+            }
+            at_vertex = at_vertex | zero;
+        }
+        let diffs = &*s.diffs;
+        for (r, out) in g.ridges.iter().zip(s.rho.iter_mut()) {
+            *out = ridge_distance(r, &diffs[r.origin]);
+        }
+        if self.c.distance_power().is_some() {
+            for ((r, out), rh) in g.ridges.iter().zip(s.centre.iter_mut()).zip(s.rho.iter()) {
+                *out = centre_distance(r, &diffs[r.origin], *rh);
+            }
+        }
+        let rho = &*s.rho;
+        let mut dmin = V::splat(largest_finite::<T>());
+        for ((f, h_out), d_out) in g
+            .facets
+            .iter()
+            .zip(s.heights.iter_mut())
+            .zip(s.d.iter_mut())
+        {
+            let (h, d) = facet_height_and_d(f, |v| &diffs[v], |r| rho[r]);
+            (*h_out, *d_out) = (h, d);
+            dmin = dmin.min(d);
+        }
+        (at_vertex, dmin)
+    }
+
+    /// The reference distance `c_ref` of the built-in `c = r^alpha` and the smallest product
+    /// `q* = min d1 d2` that the weights are rescaled by.
+    #[inline(always)]
+    pub(super) fn rescaling<V: Num<Scalar = T>>(&self, s: &PointData<'_, V, N>) -> (V, V) {
+        let pairs = &self.geometry.pairs;
+        let largest = largest_finite::<T>();
+        let c_ref = centre_reference(&self.c, pairs, |r| s.centre[r], largest);
+        let qmin = smallest_product(pairs, |f| s.d[f], largest);
+        (c_ref, qmin)
+    }
+
+    /// Adds `omega_p V_p^j` into `acc` (zeroed here) for every pair, with `omega(pair index,
+    /// pair)`; returns `W = sum omega_p Vol(S_p)`.
+    #[inline(always)]
+    pub(super) fn sweep<V: Num<Scalar = T>>(
+        &self,
+        s: &PointData<'_, V, N>,
+        acc: &mut [V],
+        mut omega: impl FnMut(usize, &Pair<T, N>) -> V,
+    ) -> V {
+        acc.iter_mut().for_each(|a| *a = V::zero());
+        let mut total = V::zero();
+        for (pi, p) in self.geometry.pairs.iter().enumerate() {
+            let w = omega(pi, p);
+            let da = &s.diffs[p.apex[0]];
+            total = total + accumulate_pair(p, w, |f| s.heights[f], da, acc);
+        }
+        total
+    }
+}
