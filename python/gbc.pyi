@@ -47,7 +47,8 @@ class BarycentricCoordinates:
     ) -> Tuple[NDArray[np.floating], NDArray[np.floating]]:
         """The homogeneous weights ``(w, W)`` at each row of ``X``: ``w`` of shape (k, n) and
         their sums ``W`` of shape (k,), with ``coordinates = w / W[:, None]``. Infinite on the
-        boundary (an ``EvaluationError`` naming the row and the facet)."""
+        boundary, and they can overflow next to it or far away: an ``EvaluationError`` naming
+        the row (never a NaN or an infinity in the output)."""
     @property
     def vertex_count(self) -> int:
         """The number of vertices n (the number of coordinates per point)."""

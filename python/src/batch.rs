@@ -106,13 +106,11 @@ pub(crate) fn drive<T: Scalar, const N: usize>(
     }
     if out.len() != k * width || side.as_ref().is_some_and(|s| s.len() != k) {
         // Not reachable from Python (the outputs are allocated to fit); never a panic.
-        return Err(RowError {
-            row: 0,
-            error: gbc::EvalError::BufferLength {
-                expected: k * width,
-                found: out.len(),
-            },
-        });
+        let error = gbc::EvalError::BufferLength {
+            expected: k * width,
+            found: out.len(),
+        };
+        return Err(RowError::eval(0, error));
     }
     let block = if parallel {
         (k / (rayon::current_num_threads() * 8)).clamp(64, 4096)

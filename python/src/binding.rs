@@ -68,7 +68,7 @@ fn bind<T: Scalar, const N: usize>(
             });
             Err(match located {
                 Err(e) => e.into_py(py, "X"),
-                Ok(()) => RowError { row: 0, error }.into_py(py, "X"),
+                Ok(()) => RowError::eval(0, error).into_py(py, "X"),
             })
         }
     }

@@ -5,7 +5,7 @@
 use crate::arrays::{self, Precision, Scalar};
 use crate::batch::{drive, Threads};
 use crate::dispatch;
-use crate::errors::{shape_error, RowError, ShapeError};
+use crate::errors::{shape_error, Failure, RowError, ShapeError};
 use crate::typed::{ByDim, Kind, Typed};
 use gbc::{BarycentricCoordinates, ControlShape, Point, Weighting, Workspace};
 use numpy::PyArrayMethods;
@@ -274,10 +274,8 @@ pub(crate) fn coordinate_rows<T: Scalar, const N: usize>(
     }
     let n = c.vertex_count();
     for (i, (x, row)) in pts.iter().zip(rows.chunks_exact_mut(n)).enumerate() {
-        c.evaluate(x, ws, row).map_err(|error| RowError {
-            row: first + i,
-            error,
-        })?;
+        c.evaluate(x, ws, row)
+            .map_err(|error| RowError::eval(first + i, error))?;
     }
     // Every point evaluates on its own: the rows now hold exactly what `evaluate_rows` promises.
     Ok(())
@@ -305,10 +303,15 @@ fn weights_impl<'py, T: Scalar, const N: usize>(
                       rows: &mut [T],
                       mut sums: Option<&mut [T]>| {
             for (i, (x, row)) in pts.iter().zip(rows.chunks_exact_mut(n)).enumerate() {
-                let sum = c.weights(x, ws, row).map_err(|error| RowError {
-                    row: first + i,
-                    error,
-                })?;
+                let sum = c
+                    .weights(x, ws, row)
+                    .map_err(|error| RowError::eval(first + i, error))?;
+                if !sum.is_finite() || row.iter().any(|w| !w.is_finite()) {
+                    return Err(RowError {
+                        row: first + i,
+                        error: Failure::NonFiniteWeights,
+                    });
+                }
                 if let Some(slot) = sums.as_deref_mut().and_then(|s| s.get_mut(i)) {
                     *slot = sum;
                 }
@@ -367,9 +370,10 @@ impl Coordinates {
     /// and `W = w.sum(axis=1)` of shape `(k,)`, so that the coordinates are `w / W[:, None]`.
     ///
     /// These are the construction's unscaled weights, for checking the paper's identities; they
-    /// are infinite on the boundary (an `EvaluationError` naming the row and the facet) and may
-    /// overflow very close to it. Use `coordinates` for coordinates. Same conversions, threads
-    /// and errors as `coordinates`.
+    /// are infinite on the boundary (an `EvaluationError` naming the row and the facet) and can
+    /// overflow very close to it or very far from the shape (an `EvaluationError` too: never a
+    /// NaN or an infinity in the output). Use `coordinates` for coordinates. Same conversions,
+    /// threads and errors as `coordinates`.
     #[allow(non_snake_case)]
     #[pyo3(signature = (X, *, threads = None))]
     fn weights<'py>(

@@ -25,16 +25,46 @@ pub(crate) fn shape_error(e: gbc::ShapeError) -> PyErr {
     ShapeError::new_err(e.to_string())
 }
 
+/// Why a point could not be evaluated.
+#[derive(Clone, Debug)]
+pub(crate) enum Failure {
+    /// What the crate reported.
+    Eval(gbc::EvalError),
+    /// The crate returned homogeneous weights that are not finite (they overflow next to the
+    /// boundary or far from the shape); the package reports it instead of returning them.
+    NonFiniteWeights,
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::Eval(e) => e.fmt(f),
+            Failure::NonFiniteWeights => write!(
+                f,
+                "the homogeneous weights are not finite here (they overflow this close to the boundary or this far from the shape; the coordinates are defined)"
+            ),
+        }
+    }
+}
+
 /// An evaluation failure at one row of the query points.
 #[derive(Clone, Debug)]
 pub(crate) struct RowError {
     /// The row of X (index of the point).
     pub(crate) row: usize,
-    /// What the crate reported there.
-    pub(crate) error: gbc::EvalError,
+    /// What went wrong there.
+    pub(crate) error: Failure,
 }
 
 impl RowError {
+    /// The crate's error `error` at `row`.
+    pub(crate) fn eval(row: usize, error: gbc::EvalError) -> Self {
+        RowError {
+            row,
+            error: Failure::Eval(error),
+        }
+    }
+
     /// The Python `EvaluationError`, with the row in its message and as its `row` attribute.
     pub(crate) fn into_py(self, py: Python<'_>, what: &str) -> PyErr {
         let err = EvaluationError::new_err(format!("row {} of {what}: {}", self.row, self.error));

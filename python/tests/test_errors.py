@@ -180,6 +180,18 @@ def test_weights_on_the_boundary_name_the_row_and_the_facet():
     assert np.array_equal(coords.coordinates(X[2:]), [[0.0, 0.5, 0.5, 0.0]])
 
 
+def test_weights_that_overflow_far_away_are_an_error_never_nan():
+    coords = gbc.YanSchaefer(np.array([[-1.0, 0.0], [0.0, 2.0], [-1.0, 1.0]]), beta=1.5, alpha=1)
+    X = np.array([[0.1, 0.2], [1.7034894478650724e299, 7.482448382052764e299]])
+    with pytest.raises(gbc.EvaluationError) as info:
+        coords.weights(X)
+    assert info.value.row == 1
+    assert "row 1 of X: the homogeneous weights are not finite here" in str(info.value)
+    # The crate's coordinates report the same point as out of range.
+    with pytest.raises(gbc.EvaluationError, match="row 1 of X: the point is too far from the shape"):
+        coords.coordinates(X)
+
+
 def test_points_beyond_float32_are_an_error_not_infinity():
     coords = gbc.YanSchaefer(SQUARE.astype(np.float32))
     with pytest.warns(RuntimeWarning), pytest.raises(gbc.EvaluationError, match="row 1 of X: .* NaN or infinite"):
