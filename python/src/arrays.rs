@@ -222,41 +222,45 @@ pub(crate) fn indices<'py>(
     if cols.is_some_and(|c| c != width) {
         return Err(ShapeError::new_err(shape_msg()?));
     }
-    let row = |i: usize| i / width.max(1);
-    let values: Vec<usize> = if kind == "u" {
-        let a = np.call_method1("ascontiguousarray", (a, numpy::dtype::<u64>(py)))?;
-        let a = a.cast_into::<PyArrayDyn<u64>>()?;
-        let a = a.try_readonly()?;
-        a.as_slice()?
-            .iter()
-            .enumerate()
-            .map(|(i, &v)| {
-                usize::try_from(v).map_err(|_| {
-                    ShapeError::new_err(format!(
-                        "{row_name} {} refers to index {v}, which is too large",
-                        row(i)
-                    ))
-                })
-            })
-            .collect::<PyResult<_>>()?
+    let values = if kind == "u" {
+        index_values::<u64>(py, &a, row_name, width)?
     } else {
-        let a = np.call_method1("ascontiguousarray", (a, numpy::dtype::<i64>(py)))?;
-        let a = a.cast_into::<PyArrayDyn<i64>>()?;
-        let a = a.try_readonly()?;
-        a.as_slice()?
-            .iter()
-            .enumerate()
-            .map(|(i, &v)| {
-                usize::try_from(v).map_err(|_| {
-                    ShapeError::new_err(format!(
-                        "{row_name} {} refers to index {v}, which is negative",
-                        row(i)
-                    ))
-                })
-            })
-            .collect::<PyResult<_>>()?
+        index_values::<i64>(py, &a, row_name, width)?
     };
     Ok((values, width))
+}
+
+/// The entries of the integer array `a`, read as `I` (`u64` or `i64`) and checked to be
+/// indices; an entry that is not names its row (`width` entries per row).
+fn index_values<I>(
+    py: Python<'_>,
+    a: &Bound<'_, PyAny>,
+    row_name: &str,
+    width: usize,
+) -> PyResult<Vec<usize>>
+where
+    I: Element + Copy + Default + PartialOrd + std::fmt::Display + TryInto<usize>,
+{
+    let a = numpy(py)?.call_method1("ascontiguousarray", (a, numpy::dtype::<I>(py)))?;
+    let a = a.cast_into::<PyArrayDyn<I>>()?;
+    let a = a.try_readonly()?;
+    a.as_slice()?
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| {
+            v.try_into().map_err(|_| {
+                let why = if v < I::default() {
+                    "negative"
+                } else {
+                    "too large"
+                };
+                ShapeError::new_err(format!(
+                    "{row_name} {} refers to index {v}, which is {why}",
+                    i / width.max(1)
+                ))
+            })
+        })
+        .collect()
 }
 
 /// A new zero-filled array of `T` with this shape, allocated by NumPy (a `MemoryError` if it

@@ -182,10 +182,7 @@ impl Binding {
     /// The NumPy dtype of the deformed points (that of the coordinates).
     #[getter]
     fn dtype<'py>(&self, py: Python<'py>) -> pyo3::Bound<'py, numpy::PyArrayDescr> {
-        match &self.inner {
-            Typed::F32(_) => numpy::dtype::<f32>(py),
-            Typed::F64(_) => numpy::dtype::<f64>(py),
-        }
+        self.inner.dtype(py)
     }
 
     fn __repr__(&self) -> String {

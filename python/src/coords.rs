@@ -401,10 +401,7 @@ impl Coordinates {
     /// The NumPy dtype of the results (float64 or float32, from the dtype of `V`).
     #[getter]
     fn dtype<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArrayDescr> {
-        match &self.inner {
-            Typed::F32(_) => numpy::dtype::<f32>(py),
-            Typed::F64(_) => numpy::dtype::<f64>(py),
-        }
+        self.inner.dtype(py)
     }
 
     fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {

@@ -37,6 +37,16 @@ impl<K: Kind> Typed<K> {
             Typed::F64(v) => v.dim(),
         }
     }
+    /// The NumPy dtype of the scalar.
+    pub(crate) fn dtype<'py>(
+        &self,
+        py: pyo3::Python<'py>,
+    ) -> pyo3::Bound<'py, numpy::PyArrayDescr> {
+        match self {
+            Typed::F32(_) => numpy::dtype::<f32>(py),
+            Typed::F64(_) => numpy::dtype::<f64>(py),
+        }
+    }
     /// The dtype name (`"float32"` or `"float64"`).
     pub(crate) fn dtype_name(&self) -> &'static str {
         match self {
