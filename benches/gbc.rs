@@ -9,6 +9,7 @@
 //! per-point-per-vertex figures of the README.
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use gbc::batch::{evaluate_batch, par_evaluate_batch};
+use gbc::shapes::SplitMix64;
 use gbc::{
     shapes, BarycentricCoordinates, ControlShape, FloaterHormannKos, MeanValue2d, Point, Weighting,
     Workspace, YanSchaefer,
@@ -16,23 +17,8 @@ use gbc::{
 use std::f64::consts::PI;
 use std::time::Duration;
 
-struct SplitMix(u64);
-impl SplitMix {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 fn points<const N: usize>(count: usize) -> Vec<Point<f64, N>> {
-    let mut rng = SplitMix(2019);
-    (0..count)
-        .map(|_| Point::from_fn(|_, _| rng.uniform(-1.2, 1.2)))
-        .collect()
+    SplitMix64(2019).points(count, -1.2, 1.2)
 }
 
 fn polygon(n: usize, star: bool) -> Vec<Point<f64, 2>> {
@@ -97,7 +83,7 @@ fn random_closed_4d() -> (Vec<Point<f64, 4>>, Vec<[usize; 4]>) {
         }
         f = g;
     }
-    let mut rng = SplitMix(4);
+    let mut rng = SplitMix64(4);
     for p in v.iter_mut() {
         *p += Point::from_fn(|_, _| rng.uniform(-0.05, 0.05));
     }

@@ -4,6 +4,36 @@
 use crate::{cast, Point, Real};
 use std::collections::HashMap;
 
+/// SplitMix64 (Steele, Lea & Flood 2014), the small deterministic generator behind the
+/// crate's fixed benchmark workloads and its tests' random shapes, so that anyone can reproduce
+/// them exactly: `SplitMix64(seed)`, the state being the public field.
+#[derive(Clone, Debug)]
+pub struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// A number uniform in `[lo, hi)` (from the next 53 random bits).
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// `count` points uniform in `[lo, hi)^N`, coordinate by coordinate (the benchmarks'
+    /// query points are `SplitMix64(2019).points(100_000, -1.2, 1.2)` in 2D).
+    pub fn points<const N: usize>(&mut self, count: usize, lo: f64, hi: f64) -> Vec<Point<f64, N>> {
+        (0..count)
+            .map(|_| Point::from_fn(|_, _| self.uniform(lo, hi)))
+            .collect()
+    }
+}
+
 /// The regular `n`-gon of the given radius centred at the origin, vertex `k` at angle
 /// `2 pi k / n` (counter-clockwise).
 pub fn regular_polygon<T: Real>(n: usize, radius: T) -> Vec<Point<T, 2>> {
@@ -120,6 +150,14 @@ pub fn simplex_boundary<T: Real, const N: usize>() -> (Vec<Point<T, N>>, Vec<[us
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn split_mix_is_the_published_sequence() {
+        // The first outputs of SplitMix64 seeded with 0 (Vigna's reference implementation).
+        let mut g = SplitMix64(0);
+        assert_eq!(g.next_u64(), 0xE220_A839_7B1D_CDAF);
+        assert_eq!(g.next_u64(), 0x6E78_9E6A_A1B9_65F4);
+    }
 
     #[test]
     fn sizes() {

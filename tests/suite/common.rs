@@ -3,24 +3,22 @@
 
 use gbc::{BarycentricCoordinates, Point, Real, Workspace};
 
-/// A small deterministic generator (SplitMix64) for shapes and points outside proptest.
-pub struct Rng(pub u64);
-impl Rng {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn point<const N: usize>(&mut self, r: f64) -> Point<f64, N> {
+/// The crate's deterministic generator (SplitMix64), for shapes and points outside proptest.
+pub use gbc::shapes::SplitMix64 as Rng;
+
+/// Random points for the tests.
+pub trait RandomPoints {
+    /// Uniform in `[-r, r)^N`.
+    fn point<const N: usize>(&mut self, r: f64) -> Point<f64, N>;
+    /// A random unit vector.
+    fn unit<const N: usize>(&mut self) -> Point<f64, N>;
+}
+
+impl RandomPoints for Rng {
+    fn point<const N: usize>(&mut self, r: f64) -> Point<f64, N> {
         Point::from_fn(|_, _| self.uniform(-r, r))
     }
-    pub fn unit<const N: usize>(&mut self) -> Point<f64, N> {
+    fn unit<const N: usize>(&mut self) -> Point<f64, N> {
         loop {
             let p = self.point::<N>(1.0);
             let n = p.norm();

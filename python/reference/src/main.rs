@@ -19,25 +19,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// The benchmarks' generator (SplitMix64), so that the points are the benchmarks' points.
-struct SplitMix(u64);
-impl SplitMix {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// `count` points uniform in `[lo, hi]^N`.
 fn uniform_points<const N: usize>(seed: u64, count: usize, lo: f64, hi: f64) -> Vec<Point<f64, N>> {
-    let mut rng = SplitMix(seed);
-    (0..count)
-        .map(|_| Point::from_fn(|_, _| rng.uniform(lo, hi)))
-        .collect()
+    gbc::shapes::SplitMix64(seed).points(count, lo, hi)
 }
 
 /// A scalar type written as raw little-endian bytes.
