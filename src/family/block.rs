@@ -9,7 +9,9 @@
 //! rescaled evaluation, a custom `c` that fails — is reported to the caller, who evaluates that
 //! point alone.
 
+use super::build::Pair;
 use super::formulas::{builtin_c, pair_weight};
+use super::passes::PairWeights;
 use super::weighting::PairC;
 use super::YanSchaefer;
 use crate::kernel::{self, BlockKernel};
@@ -38,33 +40,82 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
         // A lane at a vertex or on a facet is evaluated alone.
         let coords = std::array::from_fn(|c| Lanes(x.map(|p| p[c])));
         let (at_vertex, dmin) = self.per_point(coords, &mut s);
-        let mut redo = redo | (at_vertex | dmin.le(Lanes::splat(self.on_facet))).bits();
+        let redo = redo | (at_vertex | dmin.le(Lanes::splat(self.on_facet))).bits();
         if redo == ALL_LANES {
             return redo;
         }
         // The weights: rescaled by the smallest d1 d2 (and, for c = r^alpha, the extreme r).
         let (c_ref, qmin) = self.rescaling(&s);
-        let mut failed = 0u32;
-        let total = self.sweep(&s, acc, |_, p| {
-            let c = builtin_c(&self.c, s.centre[p.ridge], c_ref).unwrap_or_else(|| {
-                let PairC::Custom(f) = &self.c else {
-                    return Lanes::one();
-                };
-                Lanes(std::array::from_fn(|i| {
-                    let c = f(p.source, &x[i]);
-                    if c.is_finite() && c > T::zero() {
-                        c
-                    } else {
-                        failed |= 1 << i;
-                        T::one()
-                    }
-                }))
-            });
-            pair_weight(c, self.fall_off, qmin, s.d[p.facets[0]], s.d[p.facets[1]])
-        });
-        redo |= failed;
+        let mut omega = BlockWeights {
+            coords: self,
+            centre: s.centre,
+            d: s.d,
+            c_ref,
+            qmin,
+            x,
+            failed: 0,
+        };
+        let total = self.sweep(&s, &mut omega, acc);
+        let redo = redo | omega.failed;
         // Normalize, as the one-point path does.
         let usable = !LaneMask::from_bits(redo) & total.gt(Lanes::zero()) & total.is_finite();
         redo | kernel::write_rows(rows, acc, total, usable, |a, inv, _| a * inv)
+    }
+}
+
+/// The block kernel's pair weights: the rescaled `omega` of the one-point path, per lane.
+struct BlockWeights<'a, T: Real, const N: usize> {
+    coords: &'a YanSchaefer<T, N>,
+    centre: &'a [Lanes<T>],
+    d: &'a [Lanes<T>],
+    c_ref: Lanes<T>,
+    qmin: Lanes<T>,
+    x: &'a [Point<T, N>; LANES],
+    /// The lanes where a custom `c` failed.
+    failed: u32,
+}
+
+impl<T: Real, const N: usize> PairWeights<T, N, Lanes<T>> for BlockWeights<'_, T, N> {
+    #[inline(always)]
+    fn weight(&mut self, _: usize, p: &Pair<T, N>) -> Lanes<T> {
+        let ys = self.coords;
+        let c = match builtin_c(&ys.c, self.centre[p.ridge], self.c_ref) {
+            Some(c) => c,
+            None => {
+                let (c, failed) = ys.custom_c(p.source, self.x);
+                self.failed |= failed;
+                c
+            }
+        };
+        pair_weight(
+            c,
+            ys.fall_off,
+            self.qmin,
+            self.d[p.facets[0]],
+            self.d[p.facets[1]],
+        )
+    }
+}
+
+impl<T: Real, const N: usize> YanSchaefer<T, N> {
+    /// The user's `c` of the shape's pair `pair` at each lane's point, and the lanes where it is
+    /// not finite and positive (evaluated alone, to report the error). Kept out of line: it
+    /// calls the user's function once per lane, and the kernel's hot loops stay small.
+    #[inline(never)]
+    fn custom_c(&self, pair: usize, x: &[Point<T, N>; LANES]) -> (Lanes<T>, u32) {
+        let PairC::Custom(f) = &self.c else {
+            return (Lanes::one(), 0);
+        };
+        let mut failed = 0;
+        let c = Lanes(std::array::from_fn(|i| {
+            let c = f(pair, &x[i]);
+            if c.is_finite() && c > T::zero() {
+                c
+            } else {
+                failed |= 1 << i;
+                T::one()
+            }
+        }));
+        (c, failed)
     }
 }

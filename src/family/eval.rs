@@ -20,8 +20,7 @@ fn coords<T: Real, const N: usize>(p: &Point<T, N>) -> [T; N] {
 }
 
 impl<T: Real, const N: usize> YanSchaefer<T, N> {
-    /// The scalars the one-point path needs: the per-point quantities and a log-weight per
-    /// pair (for the fallback).
+    /// The scalars the one-point path needs: the per-point quantities and a weight per pair.
     pub(super) fn scratch_len(&self) -> usize {
         self.point_data_len() + self.geometry.pairs.len()
     }
@@ -86,22 +85,16 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         }
     }
 
-    /// [`Self::sweep`] with a weight that may fail: the first error, if any.
-    fn try_sweep(
+    /// Every pair's weight `omega(pair)` into `weights`: the first error, if any.
+    fn pair_weights(
         &self,
-        s: &PointData<'_, T, N>,
-        out: &mut [T],
-        mut omega: impl FnMut(usize, &Pair<T, N>) -> Result<T, EvalError>,
-    ) -> Result<T, EvalError> {
-        let mut error = None;
-        let total = self.sweep(s, out, |pi, p| match omega(pi, p) {
-            Ok(w) => w,
-            Err(e) => {
-                error.get_or_insert(e);
-                T::one()
-            }
-        });
-        error.map_or(Ok(total), Err)
+        weights: &mut [T],
+        mut omega: impl FnMut(&Pair<T, N>) -> Result<T, EvalError>,
+    ) -> Result<(), EvalError> {
+        for (p, w) in self.geometry.pairs.iter().zip(weights.iter_mut()) {
+            *w = omega(p)?;
+        }
+        Ok(())
     }
 
     fn normalize(out: &mut [T], total: T) -> bool {
@@ -137,13 +130,13 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         out: &mut [T],
     ) -> Result<(), EvalError> {
         let (_, scalars) = workspace.buffers(0, self.scratch_len());
-        let (mut s, logs) = self.point_data(scalars);
+        let (mut s, weights) = self.point_data(scalars);
         let location = self.prepare(x, &mut s);
         if self.boundary(location, &s, out) {
             return Ok(());
         }
         let (c_ref, qmin) = self.rescaling(&s);
-        let total = self.try_sweep(&s, out, |_, p| {
+        self.pair_weights(weights, |p| {
             let c = self.pair_c(p, x, s.centre[p.ridge], c_ref)?;
             Ok(pair_weight(
                 c,
@@ -153,18 +146,20 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
                 s.d[p.facets[1]],
             ))
         })?;
+        let total = self.sweep(&s, &mut &*weights, out);
         if Self::normalize(out, total) {
             return Ok(());
         }
         // Extreme range: recompute the weights in the log domain.
-        let mut lmax = -largest_finite::<T>();
-        for (p, l) in self.geometry.pairs.iter().zip(logs.iter_mut()) {
+        self.pair_weights(weights, |p| {
             let c = self.pair_c(p, x, s.centre[p.ridge], c_ref)?;
-            *l = c.ln() - self.beta * (s.d[p.facets[0]].ln() + s.d[p.facets[1]].ln());
-            lmax = lmax.max(*l);
-        }
-        let logs = &*logs;
-        let total = self.sweep(&s, out, |pi, _| (logs[pi] - lmax).exp());
+            Ok(c.ln() - self.beta * (s.d[p.facets[0]].ln() + s.d[p.facets[1]].ln()))
+        })?;
+        let lmax = weights
+            .iter()
+            .fold(-largest_finite::<T>(), |m, l| m.max(*l));
+        weights.iter_mut().for_each(|l| *l = (*l - lmax).exp());
+        let total = self.sweep(&s, &mut &*weights, out);
         if Self::normalize(out, total) {
             Ok(())
         } else {
@@ -180,7 +175,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         out: &mut [T],
     ) -> Result<T, EvalError> {
         let (_, scalars) = workspace.buffers(0, self.scratch_len());
-        let (mut s, _) = self.point_data(scalars);
+        let (mut s, weights) = self.point_data(scalars);
         let location = match self.prepare(x, &mut s) {
             Location::Facet(f) => Location::Facet(self.geometry.facets[f].source),
             other => other,
@@ -194,11 +189,12 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             PairC::Distance(_) => T::one() / self.scale,
             _ => T::one(),
         };
-        self.try_sweep(&s, out, |_, p| {
+        self.pair_weights(weights, |p| {
             let c = self.pair_c(p, x, s.centre[p.ridge], c_ref)?;
             let q = s.d[p.facets[0]] * d_unit * s.d[p.facets[1]] * d_unit;
             Ok(c / q.powf(self.beta))
         })?;
+        self.sweep(&s, &mut &*weights, out);
         let v_unit = self.scale.powi(N as i32);
         let mut total = T::zero();
         for o in out.iter_mut() {

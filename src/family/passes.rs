@@ -4,7 +4,9 @@
 //!
 //! 1. [`YanSchaefer::per_point`]: the vertex differences, one distance per ridge (to its affine
 //!    hull, and to its centre if `c` needs it), a height and `d` per facet;
-//! 2. [`YanSchaefer::sweep`]: one sweep over the pairs, accumulating `omega_p V_p^j` and `W`.
+//! 2. [`YanSchaefer::sweep`]: one sweep over the pairs, accumulating `omega_p V_p^j` and `W`
+//!    from the pairs' weights (computed by the caller, with the formulas of
+//!    [`super::formulas`]).
 
 use super::build::Pair;
 use super::formulas::{
@@ -113,22 +115,38 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         (c_ref, qmin)
     }
 
-    /// Adds `omega_p V_p^j` into `acc` (zeroed here) for every pair, with `omega(pair index,
-    /// pair)`; returns `W = sum omega_p Vol(S_p)`.
+    /// Adds `omega_p V_p^j` into `acc` (zeroed here) for every pair, with the pair weights
+    /// `omega`; returns `W = sum omega_p Vol(S_p)`.
     #[inline(always)]
     pub(super) fn sweep<V: Num<Scalar = T>>(
         &self,
         s: &PointData<'_, V, N>,
+        omega: &mut impl PairWeights<T, N, V>,
         acc: &mut [V],
-        mut omega: impl FnMut(usize, &Pair<T, N>) -> V,
     ) -> V {
         acc.iter_mut().for_each(|a| *a = V::zero());
         let mut total = V::zero();
         for (pi, p) in self.geometry.pairs.iter().enumerate() {
-            let w = omega(pi, p);
+            let w = omega.weight(pi, p);
             let da = &s.diffs[p.apex[0]];
             total = total + accumulate_pair(p, w, |f| s.heights[f], da, acc);
         }
         total
+    }
+}
+
+/// The weight `omega_p` of each pair in [`YanSchaefer::sweep`] (an implementation per path and
+/// per use: the rescaled weights, the log-domain fallback, the raw weights; its method is
+/// `#[inline(always)]`, so it compiles into the kernel with the kernel's instruction set).
+pub(super) trait PairWeights<T: Real, const N: usize, V> {
+    /// The weight of pair `p` (index `pi` among the active pairs).
+    fn weight(&mut self, pi: usize, p: &Pair<T, N>) -> V;
+}
+
+/// A slice of precomputed weights, one per active pair.
+impl<T: Real, const N: usize, V: Copy> PairWeights<T, N, V> for &[V] {
+    #[inline(always)]
+    fn weight(&mut self, pi: usize, _: &Pair<T, N>) -> V {
+        self[pi]
     }
 }

@@ -1,13 +1,12 @@
 //! The 2D kernel for any shape (open polylines, skeletons, graphs) for [`LANES`] points at
-//! once: [`Planar::evaluate`]'s passes with a value per lane, through the same formulas, so
+//! once: [`Planar::evaluate`]'s passes (the same generic functions) with a value per lane, so
 //! every row equals the one-point evaluation bit for bit. Lanes on a segment, whose weights
 //! leave the safe range, or not finite, are handed back.
 
-use super::formulas::{corner, offset, segment};
-use super::{Offsets, Planar};
+use super::{Corners, Offsets, Planar};
 use crate::kernel::{self, BlockKernel};
 use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
-use crate::num::{Mask, Num};
+use crate::num::Num;
 use crate::{Point, Real};
 
 impl<T: Real, const N: usize> BlockKernel<T, N> for Planar<T> {
@@ -44,31 +43,16 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for Planar<T> {
         let (r, rest) = rest.split_at_mut(nv);
         let (inv_d, rest) = rest.split_at_mut(ns);
         let (area2, acc) = rest.split_at_mut(ns);
-        for (i, (px, py)) in self.px.iter().zip(&self.py).enumerate() {
-            let o = offset(xs, ys, *px, *py);
-            (dx[i], dy[i], r[i]) = (o.x, o.y, o.r);
-        }
-        let at = Offsets {
-            x: &*dx,
-            y: &*dy,
-            r: &*r,
-        };
-        let mut on = LaneMask::splat(false);
-        for (k, sg) in self.segments.iter().enumerate() {
-            let terms = segment(at.at(sg.s), at.at(sg.t), sg.ex, sg.ey, sg.len);
-            on = on | terms.on(self.params.on_facet);
-            (inv_d[k], area2[k]) = (terms.inv_d(), terms.a2);
-        }
-        acc.iter_mut().for_each(|a| *a = Lanes::zero());
-        let mut total = Lanes::zero();
-        for c in &self.corners {
-            let w = self.params.weight.apply(inv_d[c.f1], inv_d[c.f2], r[c.r]);
-            let terms = corner(&c.data, w, area2[c.f1], area2[c.f2], at.at(c.a));
-            acc[c.a] = acc[c.a] + terms.to_a;
-            acc[c.b] = acc[c.b] + terms.to_b;
-            acc[c.r] = acc[c.r] + terms.to_r;
-            total = total + terms.to_w;
-        }
+        self.offsets(xs, ys, [&mut *dx, &mut *dy, &mut *r]);
+        let at = Offsets { x: dx, y: dy, r };
+        let on = self.segments(at, inv_d, area2);
+        let total = self.params.weight.dispatch(Corners {
+            planar: self,
+            at,
+            inv_d,
+            area2,
+            acc: &mut *acc,
+        });
         // Normalize, as Planar::evaluate does.
         let tiny = Lanes::splat(self.params.tiny);
         let usable = !(on | LaneMask::from_bits(redo)) & total.is_finite() & total.gt(tiny);

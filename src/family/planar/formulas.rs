@@ -76,10 +76,12 @@ pub(crate) fn segment<T: Real, V: Num<Scalar = T>>(
     let dot = s.x * t.x + s.y * t.y;
     let p = s.r * t.r + dot.abs();
     let sum = s.r + t.r + V::splat(len);
+    // num = sum and den = 2 p where D >= 0, num = sum p and den = 2 A2^2 where not (the
+    // factors chosen first, so each path multiplies once).
     let positive = dot.ge(V::zero());
     SegmentTerms {
-        num: V::select(positive, sum, sum * p),
-        den: V::select(positive, two * p, two * a2 * a2),
+        num: sum * V::select(positive, V::one(), p),
+        den: two * V::select(positive, p, a2 * a2),
         a2,
     }
 }

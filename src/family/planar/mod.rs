@@ -17,8 +17,9 @@ mod ring;
 pub(crate) use formulas::CornerWeight;
 pub(crate) use ring::Ring;
 
-use self::formulas::{corner, offset, segment, CornerData, Offset};
+use self::formulas::{corner, offset, segment, CornerData, Offset, WithCornerWeight};
 use crate::located::{unit_coordinates, Location};
+use crate::num::{Mask, Num};
 use crate::tolerance;
 use crate::{Point, Real};
 
@@ -166,6 +167,71 @@ impl<T: Real> CornerData<T> {
     }
 }
 
+impl<T: Real> Planar<T> {
+    /// `X - P_v` and `|X - P_v|` of every vertex into `[dx, dy, r]`, for the scaled point.
+    #[inline(always)]
+    fn offsets<V: Num<Scalar = T>>(&self, xs: V, ys: V, [dx, dy, r]: [&mut [V]; 3]) {
+        for (i, (px, py)) in self.px.iter().zip(&self.py).enumerate() {
+            let o = offset(xs, ys, *px, *py);
+            (dx[i], dy[i], r[i]) = (o.x, o.y, o.r);
+        }
+    }
+
+    /// `1 / d` and `A2` of every segment into `inv_d` and `area2`; where the point is on a
+    /// segment.
+    #[inline(always)]
+    fn segments<V: Num<Scalar = T>>(
+        &self,
+        at: Offsets<'_, V>,
+        inv_d: &mut [V],
+        area2: &mut [V],
+    ) -> V::Mask {
+        let mut on = V::Mask::splat(false);
+        for (k, sg) in self.segments.iter().enumerate() {
+            let terms = segment(at.at(sg.s), at.at(sg.t), sg.ex, sg.ey, sg.len);
+            on = on | terms.on(self.params.on_facet);
+            (inv_d[k], area2[k]) = (terms.inv_d(), terms.a2);
+        }
+        on
+    }
+}
+
+/// The sweep over the corners of [`Planar`] (one point or a block) with its weight known at
+/// compile time: each corner's terms into `acc` (zeroed first); returns `W`.
+struct Corners<'a, T, V> {
+    planar: &'a Planar<T>,
+    at: Offsets<'a, V>,
+    inv_d: &'a [V],
+    area2: &'a [V],
+    acc: &'a mut [V],
+}
+
+impl<T: Real, V: Num<Scalar = T>> WithCornerWeight<T> for Corners<'_, T, V> {
+    type Output = V;
+
+    #[inline(always)]
+    fn run(self, weight: CornerWeight<T>) -> V {
+        let Corners {
+            planar,
+            at,
+            inv_d,
+            area2,
+            acc,
+        } = self;
+        acc.iter_mut().for_each(|a| *a = V::zero());
+        let mut total = V::zero();
+        for c in &planar.corners {
+            let w = weight.apply(inv_d[c.f1], inv_d[c.f2], at.r[c.r]);
+            let terms = corner(&c.data, w, area2[c.f1], area2[c.f2], at.at(c.a));
+            acc[c.a] = acc[c.a] + terms.to_a;
+            acc[c.b] = acc[c.b] + terms.to_b;
+            acc[c.r] = acc[c.r] + terms.to_r;
+            total = total + terms.to_w;
+        }
+        total
+    }
+}
+
 /// The 2D fast path for any shape.
 #[derive(Clone, Debug)]
 pub(crate) struct Planar<T> {
@@ -235,36 +301,24 @@ impl<T: Real> Planar<T> {
         let (dy, rest) = rest.split_at_mut(n);
         let (r, rest) = rest.split_at_mut(n);
         let (inv_d, area2) = rest.split_at_mut(self.segments.len());
-        for i in 0..n {
-            let o = offset(xs, ys, self.px[i], self.py[i]);
-            (dx[i], dy[i], r[i]) = (o.x, o.y, o.r);
-        }
+        self.offsets(xs, ys, [&mut *dx, &mut *dy, &mut *r]);
         let at = Offsets { x: dx, y: dy, r };
-        let mut snap = None;
-        for (k, sg) in self.segments.iter().enumerate() {
-            let terms = segment(at.at(sg.s), at.at(sg.t), sg.ex, sg.ey, sg.len);
-            let on = terms.on(self.params.on_facet);
-            inv_d[k] = if on { T::zero() } else { terms.inv_d() };
-            area2[k] = terms.a2;
-            if on && snap.is_none() {
-                snap = Some(k);
-            }
-        }
-        if let Some(k) = snap {
+        if self.segments(at, inv_d, area2) {
             // On a segment (or at a vertex): its barycentric coordinates.
-            let sg = &self.segments[k];
+            let tau = self.params.on_facet;
+            let (k, sg) =
+                self.segments.iter().enumerate().find(|(_, sg)| {
+                    segment(at.at(sg.s), at.at(sg.t), sg.ex, sg.ey, sg.len).on(tau)
+                })?;
             return Some(sg.snap(k, at.at(sg.s), at.at(sg.t), out));
         }
-        out.iter_mut().for_each(|o| *o = T::zero());
-        let mut total = T::zero();
-        for c in &self.corners {
-            let w = self.params.weight.apply(inv_d[c.f1], inv_d[c.f2], r[c.r]);
-            let terms = corner(&c.data, w, area2[c.f1], area2[c.f2], at.at(c.a));
-            out[c.a] += terms.to_a;
-            out[c.b] += terms.to_b;
-            out[c.r] += terms.to_r;
-            total += terms.to_w;
-        }
+        let total = self.params.weight.dispatch(Corners {
+            planar: self,
+            at,
+            inv_d,
+            area2,
+            acc: &mut *out,
+        });
         if !total.is_finite() || total <= self.params.tiny {
             return None;
         }
