@@ -1,5 +1,6 @@
 //! The interface shared by every coordinate construction of the crate.
 
+use crate::dual::Dual;
 use crate::error::EvalError;
 use crate::lanes::Lanes;
 use crate::{Point, Real};
@@ -14,6 +15,8 @@ pub struct Workspace<T: Real, const N: usize> {
     scalars: Vec<T>,
     /// Scratch of the kernels that evaluate several points at a time.
     pub(crate) lanes: Vec<Lanes<T>>,
+    /// Scratch of the gradient evaluations.
+    pub(crate) duals: Vec<Dual<T, N>>,
 }
 
 impl<T: Real, const N: usize> Workspace<T, N> {
@@ -23,7 +26,16 @@ impl<T: Real, const N: usize> Workspace<T, N> {
             points: Vec::new(),
             scalars: Vec::new(),
             lanes: Vec::new(),
+            duals: Vec::new(),
         }
+    }
+
+    /// Dual-number scratch of at least `len` values for a one-point gradient evaluation.
+    pub(crate) fn duals(&mut self, len: usize) -> &mut [Dual<T, N>] {
+        if self.duals.len() < len {
+            self.duals.resize(len, Dual::new(T::zero(), [T::zero(); N]));
+        }
+        &mut self.duals[..len]
     }
 
     /// Buffers of at least the given lengths (growing them only if needed).
@@ -71,6 +83,68 @@ pub(crate) fn rows_fit(vertices: usize, points: usize, len: usize) -> Result<boo
         });
     }
     Ok(vertices > 0)
+}
+
+/// Checks the lengths of a points x vertices matrix of values and of its gradients (`N` per
+/// value); `Ok(false)` when there is nothing to compute (no vertices).
+pub(crate) fn gradient_rows_fit<const N: usize>(
+    vertices: usize,
+    points: usize,
+    values: usize,
+    gradients: usize,
+) -> Result<bool, EvalError> {
+    let fit = rows_fit(vertices, points, values)?;
+    let expected = points.saturating_mul(vertices).saturating_mul(N);
+    if gradients != expected {
+        return Err(EvalError::BufferLength {
+            expected,
+            found: gradients,
+        });
+    }
+    Ok(fit)
+}
+
+/// [`BarycentricCoordinates::gradient_rows`] one point at a time.
+pub(crate) fn gradients_each<T, const N: usize, C>(
+    coords: &C,
+    points: &[Point<T, N>],
+    workspace: &mut Workspace<T, N>,
+    out: &mut [T],
+    gradients: &mut [T],
+) -> Result<(), EvalError>
+where
+    T: Real,
+    C: BarycentricCoordinates<T, N> + ?Sized,
+{
+    let n = coords.vertex_count();
+    if !gradient_rows_fit::<N>(n, points.len(), out.len(), gradients.len())? {
+        return Ok(());
+    }
+    for ((x, row), grad) in points
+        .iter()
+        .zip(out.chunks_exact_mut(n))
+        .zip(gradients.chunks_exact_mut(n * N))
+    {
+        coords.evaluate_with_gradients(x, workspace, row, grad)?;
+    }
+    Ok(())
+}
+
+/// [`check_query`], and that `gradients` has length `n * N`.
+pub(crate) fn check_gradient_query<T: Real, const N: usize>(
+    x: &Point<T, N>,
+    out: &[T],
+    gradients: &[T],
+    n: usize,
+) -> Result<(), EvalError> {
+    check_query(x, out, n)?;
+    if gradients.len() != n * N {
+        return Err(EvalError::BufferLength {
+            expected: n * N,
+            found: gradients.len(),
+        });
+    }
+    Ok(())
 }
 
 /// [`BarycentricCoordinates::evaluate_rows`] one point at a time.
@@ -134,6 +208,42 @@ pub trait BarycentricCoordinates<T: Real, const N: usize> {
         out: &mut [T],
     ) -> Result<(), EvalError> {
         evaluate_each(self, points, workspace, out)
+    }
+
+    /// The coordinates at `x` into `out` (as [`evaluate`](Self::evaluate), bit for bit) and
+    /// their gradients with respect to `x` into `gradients`, row-major with one row per vertex:
+    /// `gradients[v * N + k] = d lambda_v / d x_k` (length `vertex_count() * N`). Allocates
+    /// nothing once `workspace` has grown.
+    ///
+    /// Fails as [`evaluate`](Self::evaluate) does, and with [`EvalError::OnBoundary`] on a facet
+    /// or at a vertex (the coordinates are continuous there but their gradient jumps across the
+    /// boundary: which one-sided value to return is the caller's choice, e.g. by moving the
+    /// point off the facet). Constructions that do not provide gradients (the default of this
+    /// method, for implementations outside the crate) fail with [`EvalError::NoGradients`].
+    fn evaluate_with_gradients(
+        &self,
+        x: &Point<T, N>,
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+        gradients: &mut [T],
+    ) -> Result<(), EvalError> {
+        let _ = (x, workspace, out, gradients);
+        Err(EvalError::NoGradients)
+    }
+
+    /// The coordinates and their gradients at each of `points`: values into consecutive rows of
+    /// `out` as [`evaluate_rows`](Self::evaluate_rows), gradients into consecutive blocks of
+    /// `n * N` values of `gradients` as [`evaluate_with_gradients`](Self::evaluate_with_gradients)
+    /// writes them, bit for bit. Fails with [`EvalError::BufferLength`] for wrong lengths, or
+    /// with the first failing point's error (the rows before it are filled).
+    fn gradient_rows(
+        &self,
+        points: &[Point<T, N>],
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+        gradients: &mut [T],
+    ) -> Result<(), EvalError> {
+        gradients_each(self, points, workspace, out, gradients)
     }
 
     /// The homogeneous weights `w_v(x)` (with `lambda_v = w_v / W`) written into `out`; returns

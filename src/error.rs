@@ -178,12 +178,20 @@ pub enum EvalError {
         /// The pair (index into [`crate::ControlShape::pairs`]) it was evaluated for.
         pair: usize,
     },
-    /// Homogeneous weights were asked for at a point on a facet, where they are infinite (the
-    /// normalized coordinates are still defined there).
+    /// Homogeneous weights or gradients were asked for at a point on the boundary (a facet, or
+    /// a vertex: the facet named has it), where the weights are infinite and the gradients
+    /// jump (the normalized coordinates are still defined there).
     OnBoundary {
         /// The facet the point lies on.
         facet: usize,
     },
+    /// Gradients were asked for with a custom weight function `c` given without its gradient
+    /// (use [`crate::Weighting::custom_with_gradient`]).
+    MissingWeightGradient,
+    /// The construction does not provide gradients (a user's implementation of
+    /// [`crate::BarycentricCoordinates`] that does not override
+    /// [`evaluate_with_gradients`](crate::BarycentricCoordinates::evaluate_with_gradients)).
+    NoGradients,
     /// The point lies where the construction has a pole or is undefined (e.g. Wachspress
     /// coordinates outside their polygon).
     Undefined,
@@ -211,8 +219,15 @@ impl fmt::Display for EvalError {
             ),
             OnBoundary { facet } => write!(
                 f,
-                "the point lies on facet {facet}, where the homogeneous weights are infinite"
+                "the point lies on facet {facet}, where the homogeneous weights are infinite and \
+                 the gradients jump"
             ),
+            MissingWeightGradient => write!(
+                f,
+                "gradients need the gradient of the custom weight function \
+                 (Weighting::custom_with_gradient)"
+            ),
+            NoGradients => write!(f, "this construction does not provide gradients"),
             Undefined => write!(f, "the coordinates are not defined at this point (a pole)"),
             OutOfRange => write!(
                 f,

@@ -174,6 +174,14 @@ impl<T: Real> Num for Lanes<T> {
         self.map(|x| <T as Num>::powf(x, e))
     }
     #[inline(always)]
+    fn ln(self) -> Self {
+        self.map(<T as Num>::ln)
+    }
+    #[inline(always)]
+    fn exp(self) -> Self {
+        self.map(<T as Num>::exp)
+    }
+    #[inline(always)]
     fn gt(self, other: Self) -> LaneMask {
         self.compare(other, |a, b| a > b)
     }

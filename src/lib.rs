@@ -41,6 +41,7 @@ pub mod batch;
 pub mod classic;
 mod coordinates;
 mod deform;
+mod dual;
 mod error;
 mod family;
 mod kernel;

@@ -59,6 +59,10 @@ pub(crate) trait Num:
     fn powi(self, k: i32) -> Self;
     /// `self^e` for a real `e`.
     fn powf(self, e: Self::Scalar) -> Self;
+    /// The natural logarithm.
+    fn ln(self) -> Self;
+    /// The exponential.
+    fn exp(self) -> Self;
 
     /// `self > other`.
     fn gt(self, other: Self) -> Self::Mask;
@@ -75,6 +79,13 @@ pub(crate) trait Num:
 
     /// `if mask { a } else { b }`, value by value.
     fn select(mask: Self::Mask, a: Self, b: Self) -> Self;
+
+    /// `self * s` for a constant `s` (the same operation as `self * Self::splat(s)`; a dual
+    /// number skips the derivative of the constant).
+    #[inline(always)]
+    fn scale(self, s: Self::Scalar) -> Self {
+        self * Self::splat(s)
+    }
 
     /// The constant 0.
     #[inline(always)]
@@ -119,6 +130,14 @@ impl<T: Real> Num for T {
     #[inline(always)]
     fn powf(self, e: T) -> Self {
         nalgebra::ComplexField::powf(self, e)
+    }
+    #[inline(always)]
+    fn ln(self) -> Self {
+        nalgebra::ComplexField::ln(self)
+    }
+    #[inline(always)]
+    fn exp(self) -> Self {
+        nalgebra::ComplexField::exp(self)
     }
     #[inline(always)]
     fn gt(self, other: Self) -> bool {

@@ -26,6 +26,24 @@ pub(crate) fn on_facet<T: Real>() -> T {
     T::default_epsilon() * T::default_epsilon()
 }
 
+/// `1e-2` (a value of `d`, in units of the shape's size): a point whose smallest `d` is below
+/// this gets its gradients by the form that stays accurate next to the boundary
+/// (`family::gradient_near`). Farther away the centred form loses at most about `eps / d` of
+/// relative accuracy (`1e-14` here).
+#[inline]
+pub(crate) fn gradient_near<T: Real>() -> T {
+    cast::<T>(1e-2)
+}
+
+/// `1e-100` (in units of the shape's size): the gradient at a point closer than this to a
+/// vertex is evaluated at the point in the same direction at this distance. Near a vertex the
+/// gradient depends on the direction and changes by about the distance, so the two differ by
+/// about `1e-100`; closer in, the squares of the distances would underflow.
+#[inline]
+pub(crate) fn gradient_pull<T: Real>() -> T {
+    cast::<T>(1e-100)
+}
+
 /// `4 N eps`: a facet pair whose kappa-free dihedral sine is at most this is **flat** and is
 /// dropped (its simplex has no volume to blend). The sine is a ratio of volumes computed from
 /// `N` factors of QR diagonals and a determinant of `N` columns, each with a relative error of

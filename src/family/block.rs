@@ -12,7 +12,6 @@
 use super::build::Pair;
 use super::formulas::{builtin_c, pair_weight};
 use super::passes::PairWeights;
-use super::weighting::PairC;
 use super::YanSchaefer;
 use crate::kernel::{self, BlockKernel};
 use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
@@ -103,15 +102,10 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
     /// calls the user's function once per lane, and the kernel's hot loops stay small.
     #[inline(never)]
     fn custom_c(&self, pair: usize, x: &[Point<T, N>; LANES]) -> (Lanes<T>, u32) {
-        let PairC::Custom(f) = &self.c else {
-            return (Lanes::one(), 0);
-        };
         let mut failed = 0;
-        let c = Lanes(std::array::from_fn(|i| {
-            let c = f(pair, &x[i]);
-            if c.is_finite() && c > T::zero() {
-                c
-            } else {
+        let c = Lanes(std::array::from_fn(|i| match self.c.custom(pair, &x[i]) {
+            Some(Ok(c)) => c,
+            _ => {
                 failed |= 1 << i;
                 T::one()
             }

@@ -39,6 +39,8 @@ pub(crate) struct Facet<T: Real, const N: usize> {
 #[derive(Clone, Debug)]
 pub(crate) struct Ridge<T: Real, const N: usize> {
     pub origin: usize,
+    /// The ridge's vertices (the first `N - 1` entries).
+    pub vertices: [usize; N],
     /// Orthonormal basis of the plane orthogonal to the ridge.
     pub across: [Point<T, N>; 2],
     /// Centroid of the ridge minus its origin vertex (scaled).
@@ -148,8 +150,11 @@ impl<T: Real, const N: usize> Builder<'_, T, N> {
             centre_offset += e;
         }
         centre_offset /= cast::<T>(key.len() as f64);
+        let mut ridge_vertices = [origin; N];
+        ridge_vertices[..key.len()].copy_from_slice(&key);
         self.ridges.push(Ridge {
             origin,
+            vertices: ridge_vertices,
             across: [
                 qr.q.column(N - 2).into_owned(),
                 qr.q.column(N - 1).into_owned(),

@@ -69,19 +69,9 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
     /// The pair's `c`: the built-in weight relative to `c_ref`, or the user's function (an
     /// error unless finite and positive).
     fn pair_c(&self, p: &Pair<T, N>, x: &Point<T, N>, centre: T, c_ref: T) -> Result<T, EvalError> {
-        if let Some(c) = builtin_c(&self.c, centre, c_ref) {
-            return Ok(c);
-        }
-        match &self.c {
-            PairC::Custom(f) => {
-                let c = f(p.source, x);
-                if c.is_finite() && c > T::zero() {
-                    Ok(c)
-                } else {
-                    Err(EvalError::InvalidWeight { pair: p.source })
-                }
-            }
-            _ => Ok(T::one()),
+        match builtin_c(&self.c, centre, c_ref) {
+            Some(c) => Ok(c),
+            None => self.c.custom(p.source, x).unwrap_or(Ok(T::one())),
         }
     }
 

@@ -22,7 +22,7 @@ use crate::{Point, Real};
 pub(crate) fn dot<T: Real, V: Num<Scalar = T>, const N: usize>(a: &Point<T, N>, b: &[V; N]) -> V {
     let mut s = V::zero();
     for (a, b) in a.iter().zip(b) {
-        s = s + V::splat(*a) * *b;
+        s = s + b.scale(*a);
     }
     s
 }
@@ -70,8 +70,9 @@ pub(crate) fn facet_height_and_d<'a, T: Real, V: Num<Scalar = T> + 'a, const N: 
     for face in &facet.faces {
         let u = dot(&face.inward, diff(face.reference));
         let r = rho(face.ridge);
-        let g = V::select(u.gt(V::zero()), h * h / (r + u), r - u);
-        d = d + V::splat(face.k) * g;
+        // h (h / (rho + u)), not h^2 / (rho + u): h^2 underflows long before d does.
+        let g = V::select(u.gt(V::zero()), h * (h / (r + u)), r - u);
+        d = d + g.scale(face.k);
     }
     (h, d)
 }
@@ -121,7 +122,7 @@ pub(crate) fn builtin_c<T: Real, V: Num<Scalar = T>, const N: usize>(
     match c {
         PairC::Unit => Some(V::one()),
         PairC::Distance(power) => Some(power.apply(centre / c_ref)),
-        PairC::Custom(_) => None,
+        PairC::Custom(_) | PairC::CustomWithGradient(_) => None,
     }
 }
 
@@ -152,13 +153,13 @@ pub(crate) fn accumulate_pair<T: Real, V: Num<Scalar = T>, const N: usize>(
     add_unless(
         acc,
         pair.apex[0],
-        w * V::splat(pair.apex_coef[0]) * height(pair.facets[1]),
+        w.scale(pair.apex_coef[0]) * height(pair.facets[1]),
         skip,
     );
     add_unless(
         acc,
         pair.apex[1],
-        w * V::splat(pair.apex_coef[1]) * height(pair.facets[0]),
+        w.scale(pair.apex_coef[1]) * height(pair.facets[0]),
         skip,
     );
     for j in 0..N - 1 {
@@ -170,7 +171,7 @@ pub(crate) fn accumulate_pair<T: Real, V: Num<Scalar = T>, const N: usize>(
         );
     }
     // (W needs no such care: it is +0 or positive, and w = 0 adds +0.)
-    w * V::splat(pair.volume_weight)
+    w.scale(pair.volume_weight)
 }
 
 /// `acc[i] += term`, except where `skip` (those values are left exactly as they were).

@@ -42,6 +42,8 @@ mod block;
 mod build;
 mod eval;
 mod formulas;
+mod gradient;
+mod gradient_near;
 mod passes;
 pub(crate) mod planar;
 mod weighting;
@@ -51,7 +53,9 @@ pub use weighting::Weighting;
 use self::build::{Geometry, Pair};
 use self::planar::{CornerInput, CornerWeight, Planar, PlanarParams, Ring};
 use self::weighting::PairC;
-use crate::coordinates::{check_query, evaluate_each, BarycentricCoordinates, Workspace};
+use crate::coordinates::{
+    check_gradient_query, check_query, evaluate_each, BarycentricCoordinates, Workspace,
+};
 use crate::error::{EvalError, ShapeError};
 use crate::kernel::run_blocks;
 use crate::power::Power;
@@ -150,7 +154,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         let alpha = match &self.c {
             PairC::Unit => Power::Zero,
             PairC::Distance(power) => *power,
-            PairC::Custom(_) => return FastPath::Generic,
+            PairC::Custom(_) | PairC::CustomWithGradient(_) => return FastPath::Generic,
         };
         let Some(weight) = CornerWeight::new(self.fall_off, alpha) else {
             return FastPath::Generic;
@@ -288,6 +292,25 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
             FastPath::Planar(planar) => run_blocks(self, planar, points, workspace, out),
             FastPath::Generic => run_blocks(self, self, points, workspace, out),
         }
+    }
+
+    /// The coordinates at `x` and their gradients (see the trait method). Fails with
+    /// [`EvalError::MissingWeightGradient`] for a [`Weighting::Custom`] `c` (give its gradient
+    /// with [`Weighting::custom_with_gradient`]).
+    fn evaluate_with_gradients(
+        &self,
+        x: &Point<T, N>,
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+        gradients: &mut [T],
+    ) -> Result<(), EvalError> {
+        check_gradient_query(x, out, gradients, self.vertex_count())?;
+        self.gradients_generic(x, workspace, out, gradients)?;
+        if !matches!(self.fast_path, FastPath::Generic) {
+            // The values as the fast path gives them.
+            self.evaluate(x, workspace, out)?;
+        }
+        Ok(())
     }
 
     /// The paper's homogeneous weights `w_P` (Eq. 7, 11, 13; with the dimension constant kappa

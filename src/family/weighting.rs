@@ -1,6 +1,7 @@
 //! The weight function `c_p(X)` of the family, as the user gives it ([`Weighting`]) and as the
 //! evaluation uses it ([`PairC`], classified once at construction).
 
+use crate::error::EvalError;
 use crate::power::Power;
 use crate::{Point, Real};
 use std::fmt;
@@ -10,6 +11,12 @@ use std::sync::Arc;
 /// [`ControlShape::pairs`](crate::ControlShape::pairs) and the query point; must return a finite
 /// positive value.
 pub type PairWeightFn<T, const N: usize> = dyn Fn(usize, &Point<T, N>) -> T + Send + Sync;
+
+/// A user weight function `c` with its gradient: called with the pair's index in
+/// [`ControlShape::pairs`](crate::ControlShape::pairs) and the query point; returns `c` (finite,
+/// positive) and `grad c` at that point.
+pub type PairWeightGradientFn<T, const N: usize> =
+    dyn Fn(usize, &Point<T, N>) -> (T, Point<T, N>) + Send + Sync;
 
 /// The positive function `c_p(X)` that scales each pair's contribution.
 #[derive(Clone)]
@@ -25,6 +32,9 @@ pub enum Weighting<T: Real, const N: usize> {
     },
     /// Any user function of the pair and the point.
     Custom(Arc<PairWeightFn<T, N>>),
+    /// Any user function of the pair and the point, with its gradient (so that the coordinates'
+    /// gradients can be computed).
+    CustomWithGradient(Arc<PairWeightGradientFn<T, N>>),
 }
 
 impl<T: Real, const N: usize> fmt::Debug for Weighting<T, N> {
@@ -33,6 +43,7 @@ impl<T: Real, const N: usize> fmt::Debug for Weighting<T, N> {
             Weighting::Unit => write!(f, "Unit"),
             Weighting::RidgeDistance { alpha } => write!(f, "RidgeDistance {{ alpha: {alpha:?} }}"),
             Weighting::Custom(_) => write!(f, "Custom(..)"),
+            Weighting::CustomWithGradient(_) => write!(f, "CustomWithGradient(..)"),
         }
     }
 }
@@ -46,6 +57,13 @@ impl<T: Real, const N: usize> Weighting<T, N> {
     pub fn custom(f: impl Fn(usize, &Point<T, N>) -> T + Send + Sync + 'static) -> Self {
         Weighting::Custom(Arc::new(f))
     }
+    /// `c` given by a closure of the pair index and the point that returns `c` and its
+    /// gradient `grad c` (needed for the coordinates' gradients).
+    pub fn custom_with_gradient(
+        f: impl Fn(usize, &Point<T, N>) -> (T, Point<T, N>) + Send + Sync + 'static,
+    ) -> Self {
+        Weighting::CustomWithGradient(Arc::new(f))
+    }
 }
 
 /// The weight function as the evaluation sees it: a constant, a power of the distance to the
@@ -58,6 +76,8 @@ pub(crate) enum PairC<T: Real, const N: usize> {
     Distance(Power<T>),
     /// The user's function.
     Custom(Arc<PairWeightFn<T, N>>),
+    /// The user's function with its gradient.
+    CustomWithGradient(Arc<PairWeightGradientFn<T, N>>),
 }
 
 impl<T: Real, const N: usize> fmt::Debug for PairC<T, N> {
@@ -66,6 +86,7 @@ impl<T: Real, const N: usize> fmt::Debug for PairC<T, N> {
             PairC::Unit => write!(f, "Unit"),
             PairC::Distance(power) => write!(f, "Distance({power:?})"),
             PairC::Custom(_) => write!(f, "Custom(..)"),
+            PairC::CustomWithGradient(_) => write!(f, "CustomWithGradient(..)"),
         }
     }
 }
@@ -80,7 +101,23 @@ impl<T: Real, const N: usize> PairC<T, N> {
                 power => PairC::Distance(power),
             },
             Weighting::Custom(f) => PairC::Custom(f.clone()),
+            Weighting::CustomWithGradient(f) => PairC::CustomWithGradient(f.clone()),
         }
+    }
+
+    /// The user's `c` of the shape's pair `pair` at `x` (`None` for the built-in choices):
+    /// `Err` with the pair unless it is finite and positive.
+    pub(crate) fn custom(&self, pair: usize, x: &Point<T, N>) -> Option<Result<T, EvalError>> {
+        let c = match self {
+            PairC::Custom(f) => f(pair, x),
+            PairC::CustomWithGradient(f) => f(pair, x).0,
+            _ => return None,
+        };
+        Some(if c.is_finite() && c > T::zero() {
+            Ok(c)
+        } else {
+            Err(EvalError::InvalidWeight { pair })
+        })
     }
 
     /// The exponent of the ridge distance, if `c` is one.

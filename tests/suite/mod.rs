@@ -8,6 +8,7 @@ mod boundary_reports;
 mod classic;
 mod deform;
 mod errors;
+mod gradients;
 mod identities;
 mod invariance;
 mod pairing;

@@ -72,7 +72,7 @@ pub(crate) fn segment<T: Real, V: Num<Scalar = T>>(
     len: T,
 ) -> SegmentTerms<V> {
     let two = V::splat(T::one() + T::one());
-    let a2 = s.y * V::splat(ex) - s.x * V::splat(ey);
+    let a2 = s.y.scale(ex) - s.x.scale(ey);
     let dot = s.x * t.x + s.y * t.y;
     let p = s.r * t.r + dot.abs();
     let sum = s.r + t.r + V::splat(len);
@@ -193,9 +193,9 @@ pub(crate) fn corner<T: Real, V: Num<Scalar = T>>(
     da: Offset<V>,
 ) -> CornerTerms<V> {
     CornerTerms {
-        to_a: w * V::splat(c.coef_a) * a2_f2,
-        to_b: w * V::splat(c.coef_b) * a2_f1,
-        to_r: w * (da.x * V::splat(c.gy) - da.y * V::splat(c.gx)),
-        to_w: w * V::splat(c.vw),
+        to_a: w.scale(c.coef_a) * a2_f2,
+        to_b: w.scale(c.coef_b) * a2_f1,
+        to_r: w * (da.x.scale(c.gy) - da.y.scale(c.gx)),
+        to_w: w.scale(c.vw),
     }
 }

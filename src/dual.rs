@@ -1,0 +1,224 @@
+//! A number with its gradient: the third instantiation of [`Num`], so the formulas written for
+//! values also give derivatives (forward mode, one pass).
+//!
+//! `Dual<V, N>` holds a value `v` and its partial derivatives `g[k] = dv / dx_k` with respect to
+//! the query point, for one point (`V = T`) or four side by side (`V = Lanes<T>`). Every
+//! operation computes the value exactly as `V` would (the same IEEE operations, in the same
+//! order), so values computed with duals equal those computed without, bit for bit; the
+//! derivatives follow the chain rule.
+
+use crate::num::Num;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// A value and its gradient with respect to the `N` coordinates of the query point.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Dual<V, const N: usize> {
+    /// The value.
+    pub v: V,
+    /// `g[k] = dv / dx_k`.
+    pub g: [V; N],
+}
+
+impl<V: Num, const N: usize> Dual<V, N> {
+    /// The value `v` with gradient `g`.
+    #[inline(always)]
+    pub(crate) fn new(v: V, g: [V; N]) -> Self {
+        Self { v, g }
+    }
+
+    /// The `k`-th coordinate of the query point, `x_k` (gradient: the unit vector `e_k`).
+    #[inline(always)]
+    pub(crate) fn variable(v: V, k: usize) -> Self {
+        Self {
+            v,
+            g: std::array::from_fn(|j| if j == k { V::one() } else { V::zero() }),
+        }
+    }
+
+    /// `f(g[k])` for every `k`.
+    #[inline(always)]
+    fn map_g(self, f: impl Fn(V) -> V) -> [V; N] {
+        self.g.map(f)
+    }
+}
+
+impl<V: Num, const N: usize> Add for Dual<V, N> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Self::new(self.v + o.v, std::array::from_fn(|k| self.g[k] + o.g[k]))
+    }
+}
+
+impl<V: Num, const N: usize> Sub for Dual<V, N> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Self::new(self.v - o.v, std::array::from_fn(|k| self.g[k] - o.g[k]))
+    }
+}
+
+impl<V: Num, const N: usize> Neg for Dual<V, N> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Self::new(-self.v, self.map_g(|g| -g))
+    }
+}
+
+// The product and quotient rules use + and - inside * and /.
+#[allow(clippy::suspicious_arithmetic_impl)]
+impl<V: Num, const N: usize> Mul for Dual<V, N> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        Self::new(
+            self.v * o.v,
+            std::array::from_fn(|k| self.g[k] * o.v + self.v * o.g[k]),
+        )
+    }
+}
+
+#[allow(clippy::suspicious_arithmetic_impl)]
+impl<V: Num, const N: usize> Div for Dual<V, N> {
+    type Output = Self;
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        let v = self.v / o.v;
+        Self::new(v, std::array::from_fn(|k| (self.g[k] - v * o.g[k]) / o.v))
+    }
+}
+
+impl<V: Num, const N: usize> Num for Dual<V, N> {
+    type Scalar = V::Scalar;
+    type Mask = V::Mask;
+
+    #[inline(always)]
+    fn splat(x: Self::Scalar) -> Self {
+        Self::new(V::splat(x), [V::zero(); N])
+    }
+
+    /// The square root; at 0 (where it has no derivative, e.g. a point on the line through
+    /// an edge of a 3D facet) the gradient is taken as zero, never NaN.
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        let s = self.v.sqrt();
+        let zero = s.eq(V::zero());
+        let twice = s + s;
+        Self::new(s, self.map_g(|g| V::select(zero, V::zero(), g / twice)))
+    }
+
+    #[inline(always)]
+    fn abs(self) -> Self {
+        let negative = self.v.lt(V::zero());
+        Self::new(self.v.abs(), self.map_g(|g| V::select(negative, -g, g)))
+    }
+
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        // As V::min: the other where self is NaN.
+        let take = self.v.le(o.v) | !o.v.eq(o.v);
+        Self::select(take, self, o)
+    }
+
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        let take = self.v.ge(o.v) | !o.v.eq(o.v);
+        Self::select(take, self, o)
+    }
+
+    #[inline(always)]
+    fn powi(self, k: i32) -> Self {
+        let p = self.v.powi(k);
+        let d = V::splat(nalgebra::convert(f64::from(k))) * self.v.powi(k - 1);
+        Self::new(p, self.map_g(|g| d * g))
+    }
+
+    #[inline(always)]
+    fn powf(self, e: Self::Scalar) -> Self {
+        let p = self.v.powf(e);
+        let one = <Self::Scalar as num_traits::One>::one();
+        let d = V::splat(e) * self.v.powf(e - one);
+        Self::new(p, self.map_g(|g| d * g))
+    }
+
+    #[inline(always)]
+    fn ln(self) -> Self {
+        Self::new(self.v.ln(), self.map_g(|g| g / self.v))
+    }
+
+    #[inline(always)]
+    fn exp(self) -> Self {
+        let e = self.v.exp();
+        Self::new(e, self.map_g(|g| e * g))
+    }
+
+    #[inline(always)]
+    fn gt(self, o: Self) -> Self::Mask {
+        self.v.gt(o.v)
+    }
+    #[inline(always)]
+    fn ge(self, o: Self) -> Self::Mask {
+        self.v.ge(o.v)
+    }
+    #[inline(always)]
+    fn lt(self, o: Self) -> Self::Mask {
+        self.v.lt(o.v)
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> Self::Mask {
+        self.v.le(o.v)
+    }
+    #[inline(always)]
+    fn eq(self, o: Self) -> Self::Mask {
+        self.v.eq(o.v)
+    }
+    /// Whether the value is finite (the gradient is checked where it is written).
+    #[inline(always)]
+    fn is_finite(self) -> Self::Mask {
+        self.v.is_finite()
+    }
+
+    #[inline(always)]
+    fn scale(self, s: Self::Scalar) -> Self {
+        Self::new(self.v.scale(s), self.map_g(|g| g.scale(s)))
+    }
+
+    #[inline(always)]
+    fn select(mask: Self::Mask, a: Self, b: Self) -> Self {
+        Self::new(
+            V::select(mask, a.v, b.v),
+            std::array::from_fn(|k| V::select(mask, a.g[k], b.g[k])),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Dual;
+    use crate::num::Num;
+
+    /// `f(x, y) = sqrt(x^2 + y^2) / (x y) + x^3 - |y|` and its gradient by hand.
+    #[test]
+    fn derivatives_follow_the_chain_rule() {
+        let (x, y) = (0.7f64, -1.3f64);
+        let dx = Dual::<f64, 2>::variable(x, 0);
+        let dy = Dual::<f64, 2>::variable(y, 1);
+        let f = (dx * dx + dy * dy).sqrt() / (dx * dy) + dx.powi(3) - dy.abs();
+        let r = (x * x + y * y).sqrt();
+        let value = r / (x * y) + x.powi(3) - y.abs();
+        let fx = (x / r) / (x * y) - r / (x * x * y) + 3.0 * x * x;
+        let fy = (y / r) / (x * y) - r / (x * y * y) + 1.0;
+        assert_eq!(f.v, value);
+        assert!((f.g[0] - fx).abs() < 1e-14 * fx.abs().max(1.0));
+        assert!((f.g[1] - fy).abs() < 1e-14 * fy.abs().max(1.0));
+        let p = dx.powf(2.5);
+        assert!((p.g[0] - 2.5 * x.powf(1.5)).abs() < 1e-15);
+        // The square root at zero has a zero (not NaN) gradient.
+        let z = (dx - dx).sqrt();
+        assert_eq!(z.g, [0.0, 0.0]);
+        // min and max pick a whole number by value.
+        let m = dx.min(dy);
+        assert_eq!((m.v, m.g), (y, [0.0, 1.0]));
+    }
+}

@@ -1,0 +1,331 @@
+//! Gradients of the family's coordinates (the generic path, any `N`).
+//!
+//! The per-point quantities (`d`, `h`, the ridge distances, `V^j`) come with their gradients
+//! from the same formulas evaluated with dual numbers ([`Dual`]). The normalization is
+//! differentiated in a form that stays accurate arbitrarily close to the boundary: with
+//! `lambda = sum_p omega_p V_p / sum_p omega_p Vol_p`, every weight is multiplied by the common
+//! factor `exp(-m . (x - x0))` (which the normalization removes), with `m` the
+//! `omega Vol`-weighted mean of the weights' log-gradients
+//! `g_p = grad log omega_p = grad log c_p - beta (grad d_1 / d_1 + grad d_2 / d_2)`. The weights'
+//! gradients become `omega_p (g_p - m)`, which are of the size of the coordinates' gradients even
+//! where `g_p` is huge (`1 / h` at distance `h` from a facet), and the quotient rule
+//! `grad lambda = (grad w - lambda grad W) / W` then subtracts numbers of that size only. (The
+//! error of `g_p - m` multiplies `V_p - lambda Vol_p`, which is small exactly where `g_p` is
+//! large.) The values are those of the value path, bit for bit.
+
+use super::build::Pair;
+use super::formulas::{builtin_c, pair_weight};
+use super::passes::PointData;
+use super::weighting::PairC;
+use super::YanSchaefer;
+use crate::coordinates::Workspace;
+use crate::dual::Dual;
+use crate::error::EvalError;
+use crate::num::Num;
+use crate::tolerance::{self, largest_finite};
+use crate::{Point, Real};
+
+/// How the pair weights are scaled (the value path's choice, which the gradient pass repeats
+/// to give the same values).
+#[derive(Clone, Copy)]
+pub(super) enum Scaling<V> {
+    /// `omega = c (q* / (d1 d2))^beta`, with the smallest product `q*`.
+    Rescaled,
+    /// `omega = exp(log c - beta (log d1 + log d2) - lmax)` (the extreme range).
+    Log(V),
+}
+
+impl<T: Real, const N: usize> YanSchaefer<T, N> {
+    /// The duals the gradient pass needs: the per-point quantities, a weight per pair and an
+    /// accumulator per vertex.
+    pub(super) fn gradient_scratch_len(&self) -> usize {
+        self.point_data_len() + self.geometry.pairs.len() + self.shape.vertices().len()
+    }
+
+    /// The gradient of `log c` for pair `p` and `c` itself: `c` relative to `c_ref` for the
+    /// built-in choices, the user's (with its gradient) otherwise.
+    #[inline(always)]
+    fn log_c_gradient<V: Num<Scalar = T>>(
+        &self,
+        p: &Pair<T, N>,
+        s: &PointData<'_, Dual<V, N>, N>,
+        c_ref: V,
+        custom: &mut impl FnMut(usize) -> (V, [V; N]),
+    ) -> (V, [V; N]) {
+        match &self.c {
+            PairC::Unit => (V::one(), [V::zero(); N]),
+            PairC::Distance(power) => {
+                let r = s.centre[p.ridge];
+                let alpha = V::splat(power.value());
+                (power.apply(r.v / c_ref), r.g.map(|g| alpha * g / r.v))
+            }
+            PairC::Custom(_) | PairC::CustomWithGradient(_) => {
+                let (c, grad) = custom(p.source);
+                (c, grad.map(|g| g / c))
+            }
+        }
+    }
+
+    /// The gradient pass for one point (`V = T`) or a block (`V = Lanes<T>`) at `x` (its
+    /// coordinates): fills `scratch` and leaves in its accumulator part the centred
+    /// `(w_v, grad w_v)` of every vertex; returns the snap mask (points in the value path's
+    /// boundary zone) and `(W, grad W)`. `custom(pair)` gives a user's `c` and `grad c` (never
+    /// called for the built-in `c`).
+    #[inline(always)]
+    pub(super) fn gradient_pass<V: Num<Scalar = T>>(
+        &self,
+        x: [V; N],
+        scratch: &mut [Dual<V, N>],
+        scaling: Scaling<V>,
+        custom: impl FnMut(usize) -> (V, [V; N]),
+    ) -> (V::Mask, Dual<V, N>) {
+        let (mut s, rest) = self.point_data(scratch);
+        let (weights, acc) = rest.split_at_mut(self.geometry.pairs.len());
+        let xd: [Dual<V, N>; N] = std::array::from_fn(|c| Dual::variable(x[c], c));
+        let (at_vertex, dmin) = self.per_point(xd, &mut s);
+        let snap = at_vertex | dmin.v.le(V::splat(self.on_facet));
+        self.gradient_weights(&s, weights, scaling, custom);
+        let total = self.sweep(&s, &mut &*weights, acc);
+        (snap, total)
+    }
+
+    /// Every pair's weight (its value as the value path computes it) with the centred
+    /// gradient `omega_p (g_p - m)` into `weights`; returns `W`.
+    #[inline(always)]
+    pub(super) fn gradient_weights<V: Num<Scalar = T>>(
+        &self,
+        s: &PointData<'_, Dual<V, N>, N>,
+        weights: &mut [Dual<V, N>],
+        scaling: Scaling<V>,
+        mut custom: impl FnMut(usize) -> (V, [V; N]),
+    ) -> V {
+        let (c_ref, qmin) = self.rescaling(s);
+        // The weights and their log-gradients; W and the omega Vol-weighted sum of the
+        // log-gradients, pair by pair as the sweep adds W.
+        let beta = V::splat(self.beta);
+        let mut total = V::zero();
+        let mut mean = [V::zero(); N];
+        for (p, w) in self.geometry.pairs.iter().zip(weights.iter_mut()) {
+            let (d1, d2) = (s.d[p.facets[0]], s.d[p.facets[1]]);
+            let (c, log_c) = self.log_c_gradient(p, s, c_ref.v, &mut custom);
+            let omega = match scaling {
+                Scaling::Rescaled => pair_weight(c, self.fall_off, qmin.v, d1.v, d2.v),
+                Scaling::Log(lmax) => {
+                    let l = c.ln() - beta * (d1.v.ln() + d2.v.ln());
+                    (l - lmax).exp()
+                }
+            };
+            let g: [V; N] =
+                std::array::from_fn(|k| log_c[k] - beta * (d1.g[k] / d1.v + d2.g[k] / d2.v));
+            let term = omega.scale(p.volume_weight);
+            total = total + term;
+            for (m, gk) in mean.iter_mut().zip(g) {
+                *m = *m + term * gk;
+            }
+            *w = Dual::new(omega, g);
+        }
+        // Centre the log-gradients: the weights' gradients become omega (g - m).
+        let inv = V::one() / total;
+        let mean = mean.map(|m| m * inv);
+        for w in weights.iter_mut() {
+            w.g = std::array::from_fn(|k| w.v * (w.g[k] - mean[k]));
+        }
+        total
+    }
+
+    /// The largest log-weight `log c - beta (log d1 + log d2)` over the pairs (the log-domain
+    /// fallback's reference), from the values in `s`.
+    fn largest_log_weight(&self, s: &PointData<'_, Dual<T, N>, N>, x: &Point<T, N>) -> T {
+        let (c_ref, _) = self.rescaling(s);
+        let mut lmax = -largest_finite::<T>();
+        for p in &self.geometry.pairs {
+            let c = match builtin_c(&self.c, s.centre[p.ridge].v, c_ref.v) {
+                Some(c) => c,
+                None => self
+                    .c
+                    .custom(p.source, x)
+                    .and_then(Result::ok)
+                    .unwrap_or(T::one()),
+            };
+            let l = c.ln() - self.beta * (s.d[p.facets[0]].v.ln() + s.d[p.facets[1]].v.ln());
+            lmax = lmax.max(l);
+        }
+        lmax
+    }
+
+    /// The coordinates and their gradients at `x` by the generic path.
+    pub(super) fn gradients_generic(
+        &self,
+        x: &Point<T, N>,
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+        gradients: &mut [T],
+    ) -> Result<(), EvalError> {
+        if matches!(self.c, PairC::Custom(_)) {
+            return Err(EvalError::MissingWeightGradient);
+        }
+        let scratch = workspace.duals(self.gradient_scratch_len());
+        let mut error = None;
+        let custom = |pair: usize| self.custom_gradient(pair, x, &mut error);
+        let (snap, total) = self.gradient_pass(x.data.0[0], scratch, Scaling::Rescaled, custom);
+        if let Some(e) = error {
+            return Err(e);
+        }
+        let pairs = self.geometry.pairs.len();
+        let (s, rest) = self.point_data(scratch);
+        let dmin = s.d.iter().fold(largest_finite::<T>(), |m, d| m.min(d.v));
+        if snap || dmin <= tolerance::gradient_near::<T>() {
+            return self.gradients_near_point(x, workspace, out, gradients);
+        }
+        let acc = &rest[pairs..];
+        let values_ok = normalize_values(acc, total, out);
+        if values_ok && normalize_gradients(acc, total, gradients) {
+            return Ok(());
+        }
+        // Extreme range: the weights in the log domain (the values too, if the rescaled ones
+        // were out of range, as the value path does).
+        let lmax = self.largest_log_weight(&s, x);
+        let custom = |pair: usize| self.custom_gradient(pair, x, &mut None);
+        let (_, total) = self.gradient_pass(x.data.0[0], scratch, Scaling::Log(lmax), custom);
+        let (_, rest) = self.point_data(scratch);
+        let acc = &rest[pairs..];
+        if !values_ok && !normalize_values(acc, total, out) {
+            return Err(EvalError::OutOfRange);
+        }
+        if normalize_gradients(acc, total, gradients) {
+            Ok(())
+        } else {
+            Err(EvalError::OutOfRange)
+        }
+    }
+
+    /// The gradients next to the boundary ([`Self::gradients_near`]) with the per-point
+    /// quantities measured from the nearest vertices, and the values from the value path.
+    fn gradients_near_point(
+        &self,
+        x: &Point<T, N>,
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+        gradients: &mut [T],
+    ) -> Result<(), EvalError> {
+        self.evaluate_rescaled(x, workspace, out)?;
+        // (Within 1e-100 of a vertex, the gradient is that of the same direction at 1e-100:
+        // they differ by about 1e-100, and nothing underflows.)
+        let at = self.pulled_out(x);
+        let scratch = workspace.duals(self.gradient_scratch_len());
+        let (mut s, rest) = self.point_data(scratch);
+        let (weights, acc) = rest.split_at_mut(self.geometry.pairs.len());
+        let xd: [Dual<T, N>; N] = std::array::from_fn(|c| Dual::variable(at[c], c));
+        self.per_point_local(xd, &mut s);
+        if let Some(facet) = self.on_boundary_local(&s) {
+            return Err(EvalError::OnBoundary { facet });
+        }
+        let mut error = None;
+        let custom = |pair: usize| self.custom_gradient(pair, &at, &mut error);
+        let mut total = self.gradient_weights(&s, weights, Scaling::Rescaled, custom);
+        if let Some(e) = error {
+            return Err(e);
+        }
+        if !(total > T::zero() && total.is_finite()) {
+            let lmax = self.largest_log_weight(&s, &at);
+            let custom = |pair: usize| self.custom_gradient(pair, &at, &mut None);
+            total = self.gradient_weights(&s, weights, Scaling::Log(lmax), custom);
+        }
+        let near = tolerance::gradient_near::<T>();
+        if self.gradients_near(&s, weights, total, near, gradients) {
+            return Ok(());
+        }
+        // No face common to the near facets (a point between two parts of the shape that
+        // share none): the centred form (accurate to about eps / d of the second nearest).
+        let total = self.sweep(&s, &mut &*weights, acc);
+        if normalize_gradients(acc, total, gradients) {
+            Ok(())
+        } else {
+            Err(EvalError::OutOfRange)
+        }
+    }
+
+    /// `x`, or if it is closer than [`tolerance::gradient_pull`] (in units of the shape's size)
+    /// to a vertex of an active facet but not at it, the point in the same direction from that
+    /// vertex at that distance.
+    fn pulled_out(&self, x: &Point<T, N>) -> Point<T, N> {
+        let vertices = self.shape.vertices();
+        let distance = |v: usize| {
+            ((x - vertices[v]) * self.inv_scale)
+                .iter()
+                .fold(T::zero(), |m, c| m.max(c.abs()))
+        };
+        let nearest = self
+            .geometry
+            .boundary_vertices
+            .iter()
+            .map(|&v| (v, distance(v)))
+            .fold(None, |best: Option<(usize, T)>, (v, m)| match best {
+                Some((_, b)) if b <= m => best,
+                _ => Some((v, m)),
+            });
+        let pull = tolerance::gradient_pull::<T>();
+        match nearest {
+            Some((v, m)) if m > T::zero() && m < pull => {
+                vertices[v] + (x - vertices[v]) * (pull / m)
+            }
+            _ => *x,
+        }
+    }
+
+    /// A user's `c` and its gradient for the shape's pair `pair` at `x`; records the first
+    /// invalid one in `error`.
+    fn custom_gradient(
+        &self,
+        pair: usize,
+        x: &Point<T, N>,
+        error: &mut Option<EvalError>,
+    ) -> (T, [T; N]) {
+        if let PairC::CustomWithGradient(f) = &self.c {
+            let (c, g) = f(pair, x);
+            if c.is_finite() && c > T::zero() && g.iter().all(|g| g.is_finite()) {
+                return (c, g.data.0[0]);
+            }
+            error.get_or_insert(EvalError::InvalidWeight { pair });
+        }
+        (T::one(), [T::zero(); N])
+    }
+}
+
+/// `out[v] = w_v / W` as the value path normalizes; whether `W` and every value are finite
+/// (and `W > 0`).
+fn normalize_values<T: Real, const N: usize>(
+    acc: &[Dual<T, N>],
+    total: Dual<T, N>,
+    out: &mut [T],
+) -> bool {
+    if total.v <= T::zero() || !total.v.is_finite() {
+        return false;
+    }
+    let inv = T::one() / total.v;
+    let mut ok = true;
+    for (o, a) in out.iter_mut().zip(acc) {
+        *o = a.v * inv;
+        ok &= o.is_finite();
+    }
+    ok
+}
+
+/// `grad lambda_v = (grad w_v - lambda_v grad W) / W` (with `lambda_v = w_v / W`) into rows
+/// of `gradients`; whether every one is finite.
+fn normalize_gradients<T: Real, const N: usize>(
+    acc: &[Dual<T, N>],
+    total: Dual<T, N>,
+    gradients: &mut [T],
+) -> bool {
+    let inv = T::one() / total.v;
+    let mut ok = inv.is_finite();
+    for (row, a) in gradients.chunks_exact_mut(N).zip(acc) {
+        let l = a.v * inv;
+        for (k, g) in row.iter_mut().enumerate() {
+            *g = (a.g[k] - l * total.g[k]) * inv;
+            ok &= g.is_finite();
+        }
+    }
+    ok
+}
