@@ -48,13 +48,14 @@ mod planar;
 mod shape;
 pub mod shapes;
 pub mod simplex;
+pub mod verify;
 
 pub use classic::{FloaterHormannKos, MeanValue2d, MeanValue3d};
 pub use coordinates::{BarycentricCoordinates, Workspace};
 pub use deform::Binding;
 pub use error::{EvalError, ShapeError};
 pub use family::{Weighting, YanSchaefer};
-pub use shape::{ControlShape, FacetPair};
+pub use shape::{ControlShape, FacetPair, PairingRule};
 
 /// The scalar types the crate computes with: any [`nalgebra::RealField`] that is `Copy`
 /// (`f32`, `f64`, and e.g. dual numbers from `num-dual`).

@@ -17,8 +17,9 @@ pub struct FacetPair<const N: usize> {
     /// The ridge's `N - 1` vertices followed by the vertex of the second facet that is not on
     /// the ridge (`b`): the second facet, ordered ridge first.
     pub second: [usize; N],
-    /// How many times the pair is counted (2 for a ridge with exactly two facets, read as a
-    /// two-sided sheet; 1 otherwise).
+    /// How many times the pair is counted, `m_p` in the book's formulas (under the default
+    /// [`PairingRule`], 2 for a ridge with exactly two facets, read as a two-sided sheet; 1
+    /// otherwise).
     pub multiplicity: u32,
 }
 
@@ -74,6 +75,79 @@ pub(crate) fn power_of_two_scale<T: Real, const N: usize>(vertices: &[Point<T, N
     s
 }
 
+/// Which pairs of facets [`ControlShape::with_rule`] takes around each ridge.
+///
+/// Around a ridge with `k` facets, ordered by angle in the plane orthogonal to the ridge:
+///
+/// | `k` | [`ConsecutiveBothSides`](Self::ConsecutiveBothSides) (default) | [`EveryPairOnce`](Self::EveryPairOnce) |
+/// |---|---|---|
+/// | 1 (boundary ridge) | none | none |
+/// | 2 (manifold ridge) | the pair, counted twice | the pair, once |
+/// | 3 | the 3 angular neighbours, once each | the same 3 pairs, once each |
+/// | `k >= 4` | the `k` angular neighbours, once each | all `k (k - 1) / 2` pairs, once each |
+///
+/// On a closed manifold (every ridge with two facets) both rules give the same coordinates
+/// (every pair has the same multiplicity, which the normalization removes). They differ on
+/// shapes that mix manifold and other ridges: trees, graphs, open and non-manifold sheets.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum PairingRule {
+    /// The crate's rule: the shape is read as a two-sided sheet, and every angular gap between
+    /// consecutive facets around a ridge gives one pair (the pair of a manifold ridge once for
+    /// each side, so twice). It extends the paper's 2D rules: a tree's edge list gives exactly
+    /// the coordinates of the closed walk around it (Section 6.1) and a branching vertex gives
+    /// its consecutive pairs (Section 6.2).
+    #[default]
+    ConsecutiveBothSides,
+    /// The literal reading of Section 6.3 of the paper ("we iterate over pairs of triangles
+    /// sharing a common edge"): every unordered pair of facets that share a ridge, each once.
+    EveryPairOnce,
+}
+
+/// The facets around one ridge (with the position of their apex), ordered by the angle of the
+/// apex in the plane orthogonal to the ridge. Fails if two facets lie at the same angle.
+fn angular_order<T: Real, const N: usize>(
+    vertices: &[Point<T, N>],
+    facets: &[[usize; N]],
+    scale: T,
+    ridge: &[usize],
+    around: &[(usize, usize)],
+) -> Result<Vec<(usize, usize)>, ShapeError> {
+    let origin = vertices[ridge[0]] / scale;
+    let edges: Vec<Point<T, N>> = ridge[1..]
+        .iter()
+        .map(|&i| vertices[i] / scale - origin)
+        .collect();
+    let qr = householder(&edges);
+    let e1 = qr.q.column(N - 2).into_owned();
+    let e2 = qr.q.column(N - 1).into_owned();
+    let mut angled: Vec<(T, usize, usize)> = around
+        .iter()
+        .map(|&(fi, pos)| {
+            let d = vertices[facets[fi][pos]] / scale - origin;
+            (d.dot(&e2).atan2(d.dot(&e1)), fi, pos)
+        })
+        .collect();
+    angled.sort_by(|x, y| x.0.partial_cmp(&y.0).unwrap_or(std::cmp::Ordering::Equal));
+    let k = angled.len();
+    let tol = T::default_epsilon() * cast::<T>(64.0);
+    for i in 0..k {
+        let (t0, f0, _) = angled[i];
+        let (t1, f1, _) = angled[(i + 1) % k];
+        let gap = if i + 1 == k {
+            t1 + T::two_pi() - t0
+        } else {
+            t1 - t0
+        };
+        if gap <= tol {
+            return Err(ShapeError::CoincidentFacets {
+                first: f0.min(f1),
+                second: f0.max(f1),
+            });
+        }
+    }
+    Ok(angled.into_iter().map(|(_, f, p)| (f, p)).collect())
+}
+
 impl<T: Real, const N: usize> ControlShape<T, N> {
     fn check_vertices_and_facets(
         vertices: &[Point<T, N>],
@@ -123,7 +197,7 @@ impl<T: Real, const N: usize> ControlShape<T, N> {
     }
 
     /// A control shape from vertices and facets (each facet: `N` vertex indices), paired by the
-    /// **cyclic rule**:
+    /// default rule, [`PairingRule::ConsecutiveBothSides`]:
     ///
     /// group the facets by ridge (a shared set of `N - 1` vertices); around a ridge with `k`
     /// facets, order them by angle (in the plane orthogonal to the ridge) and pair each with the
@@ -143,6 +217,19 @@ impl<T: Real, const N: usize> ControlShape<T, N> {
         vertices: impl IntoIterator<Item = P>,
         facets: Vec<[usize; N]>,
     ) -> Result<Self, ShapeError> {
+        Self::with_rule(vertices, facets, PairingRule::default())
+    }
+
+    /// A control shape from vertices and facets, paired by the given [`PairingRule`].
+    ///
+    /// Both rules group the facets by ridge and order the `k` facets around each ridge by angle;
+    /// they differ in the pairs they take (see [`PairingRule`]). Fails as
+    /// [`ControlShape::new`] does.
+    pub fn with_rule<P: Into<Point<T, N>>>(
+        vertices: impl IntoIterator<Item = P>,
+        facets: Vec<[usize; N]>,
+        rule: PairingRule,
+    ) -> Result<Self, ShapeError> {
         let vertices: Vec<Point<T, N>> = vertices.into_iter().map(Into::into).collect();
         Self::check_vertices_and_facets(&vertices, &facets)?;
         let scale = power_of_two_scale(&vertices);
@@ -161,40 +248,8 @@ impl<T: Real, const N: usize> ControlShape<T, N> {
             if around.len() < 2 {
                 continue;
             }
-            let origin = vertices[ridge[0]] / scale;
-            let edges: Vec<Point<T, N>> = ridge[1..]
-                .iter()
-                .map(|&i| vertices[i] / scale - origin)
-                .collect();
-            let qr = householder(&edges);
-            let e1 = qr.q.column(N - 2).into_owned();
-            let e2 = qr.q.column(N - 1).into_owned();
-            let mut angled: Vec<(T, usize, usize)> = around
-                .iter()
-                .map(|&(fi, pos)| {
-                    let d = vertices[facets[fi][pos]] / scale - origin;
-                    (d.dot(&e2).atan2(d.dot(&e1)), fi, pos)
-                })
-                .collect();
-            angled.sort_by(|x, y| x.0.partial_cmp(&y.0).unwrap_or(std::cmp::Ordering::Equal));
-            let k = angled.len();
-            let tol = T::default_epsilon() * cast::<T>(64.0);
-            for i in 0..k {
-                let (t0, f0, _) = angled[i];
-                let (t1, f1, _) = angled[(i + 1) % k];
-                let gap = if i + 1 == k {
-                    t1 + T::two_pi() - t0
-                } else {
-                    t1 - t0
-                };
-                if gap <= tol {
-                    return Err(ShapeError::CoincidentFacets {
-                        first: f0.min(f1),
-                        second: f0.max(f1),
-                    });
-                }
-            }
-            let make = |(_, f1, p1): (T, usize, usize), (_, f2, p2): (T, usize, usize), m| {
+            let angled = angular_order(&vertices, &facets, scale, ridge, around)?;
+            let make = |(f1, p1): (usize, usize), (f2, p2): (usize, usize), m| {
                 let mut second = [0usize; N];
                 second[..N - 1].copy_from_slice(ridge);
                 second[N - 1] = facets[f2][p2];
@@ -205,14 +260,25 @@ impl<T: Real, const N: usize> ControlShape<T, N> {
                     multiplicity: m,
                 }
             };
-            if k == 2 {
-                pairs.push(make(angled[0], angled[1], 2));
-            } else {
-                for i in 0..k {
-                    pairs.push(make(angled[i], angled[(i + 1) % k], 1));
+            let k = angled.len();
+            match rule {
+                PairingRule::ConsecutiveBothSides if k == 2 => {
+                    pairs.push(make(angled[0], angled[1], 2));
+                }
+                PairingRule::ConsecutiveBothSides => {
+                    for i in 0..k {
+                        pairs.push(make(angled[i], angled[(i + 1) % k], 1));
+                    }
+                }
+                PairingRule::EveryPairOnce => {
+                    for i in 0..k {
+                        for j in i + 1..k {
+                            pairs.push(make(angled[i], angled[j], 1));
+                        }
+                    }
                 }
             }
-            for &(_, fi, _) in &angled {
+            for &(fi, _) in &angled {
                 paired[fi] = true;
             }
         }
