@@ -311,13 +311,17 @@ impl Arithmetic for DoubleDouble {
         }
         sum.ldexp(k as i32)
     }
-    /// One Newton step `y + x e^-y - 1` from the `f64` logarithm.
+    /// Two Newton steps `y + x e^-y - 1` from the `f64` logarithm (one leaves an error of
+    /// `(y eps)^2 / 2`, too much for large `|y|`).
     fn ln(self) -> Self {
         if self.hi <= 0.0 {
             return DoubleDouble::new(f64::NEG_INFINITY);
         }
-        let y = DoubleDouble::new(self.hi.ln());
-        y + self * (-y).exp() - DoubleDouble::ONE
+        let mut y = DoubleDouble::new(self.hi.ln());
+        for _ in 0..2 {
+            y = y + self * (-y).exp() - DoubleDouble::ONE;
+        }
+        y
     }
 }
 
@@ -338,9 +342,12 @@ mod tests {
         assert!(close(DoubleDouble::ONE.exp(), e, 1e-30));
         assert!(close(e.ln(), DoubleDouble::ONE, 1e-30));
         assert!(close(DoubleDouble::new(2.0).ln(), LN2, 1e-30));
-        for x in [1e-300, 1e-20, 0.3, 7.0, 1e10, 1e300] {
+        // exp amplifies the rounding of its argument y by |y|: allow 1e-31 |ln x|. (Near
+        // 1e+-300 the trailing part of a double-double is subnormal: fewer digits there.)
+        for x in [1e-200, 1e-20, 0.3, 7.0, 1e10, 1e200] {
+            let tol = 1e-31 * x.ln().abs().max(10.0);
             let x = DoubleDouble::new(x);
-            assert!(close(x.ln().exp(), x, 1e-29), "{x}");
+            assert!(close(x.ln().exp(), x, tol), "{x}");
         }
         // x^1.5 two ways: exp(1.5 ln x) and sqrt(x)^3.
         let x = DoubleDouble::new(0.7);
