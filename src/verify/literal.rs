@@ -302,14 +302,14 @@ impl<const N: usize> Literal<N> {
         })
     }
 
-    /// `d` of every facet at `x`; fails with [`EvalError::OnBoundary`] where `d` is zero within
-    /// the arithmetic's rounding (on the facet, where the weights are infinite).
+    /// `d` of every facet at `x`; fails with [`EvalError::OnBoundary`] where some `d` is zero or
+    /// negative in the arithmetic `A` (on the facet, where the weights are infinite; or, for the
+    /// literal form, where cancellation has left nothing of `d`).
     fn all_d<A: Arithmetic>(&self, x: &Point<f64, N>) -> Result<Vec<A>, EvalError> {
         let mut out = Vec::with_capacity(self.shape.facets().len());
-        for (fi, f) in self.shape.facets().iter().enumerate() {
+        for fi in 0..self.shape.facets().len() {
             let d = self.d::<A>(fi, x).unwrap_or_else(A::zero);
-            let size = unsigned_volume(&self.points::<A>(f));
-            if d <= A::from_f64(8.0 * N as f64 * A::EPSILON) * size {
+            if d <= A::zero() {
                 return Err(EvalError::OnBoundary { facet: fi });
             }
             out.push(d);

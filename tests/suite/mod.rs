@@ -9,5 +9,7 @@ mod deform;
 mod errors;
 mod identities;
 mod invariance;
+mod limits;
 mod pairing;
+mod pairing_rules;
 mod properties;
