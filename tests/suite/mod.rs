@@ -3,8 +3,11 @@ pub mod dd;
 
 mod accuracy;
 mod batch;
+mod blend;
 mod boundary;
+mod claims;
 mod classic;
+mod classic_independent;
 mod deform;
 mod errors;
 mod identities;
@@ -13,3 +16,4 @@ mod limits;
 mod pairing;
 mod pairing_rules;
 mod properties;
+mod verify;
