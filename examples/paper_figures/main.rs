@@ -9,6 +9,7 @@
 //! ```
 //! `GBC_FIGURES_QUICK=1` in the environment is the same as `--quick`.
 
+mod pairing_rules;
 mod raster;
 mod scenes;
 
@@ -64,5 +65,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     scenes::figure_14(&cfg)?;
     scenes::figure_8(&cfg)?;
     scenes::figure_11(&cfg)?;
+    pairing_rules::figure(&cfg)?;
     Ok(())
 }
