@@ -16,4 +16,5 @@ mod limits;
 mod pairing;
 mod pairing_rules;
 mod properties;
+mod smoothness;
 mod verify;
