@@ -89,11 +89,14 @@ mod book {
     chapter!(Barycentric, "01-barycentric.md");
     chapter!(FloaterHormannKos, "02-fhk.md");
     chapter!(Construction2d, "03-construction-2d.md");
-    chapter!(Blend, "04-blend.md");
-    chapter!(HigherDimensions, "05-higher-dimensions.md");
+    chapter!(HigherDimensions, "04-higher-dimensions.md");
+    chapter!(Blend, "05-blend.md");
     chapter!(Shapes, "06-shapes.md");
     chapter!(Numerics, "07-numerics.md");
     chapter!(Comparisons, "08-comparisons.md");
     chapter!(Using, "09-using.md");
     chapter!(Performance, "10-performance.md");
+    chapter!(Properties, "11-properties.md");
+    chapter!(Verify, "12-verify.md");
+    chapter!(Solutions, "solutions.md");
 }

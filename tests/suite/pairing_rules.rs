@@ -197,3 +197,27 @@ fn angular_order_around_a_ridge_with_four_facets_in_3d() {
         .count();
     assert_eq!(spine, 6);
 }
+
+/// Around a ridge with three facets both rules take the same three pairs, once each.
+#[test]
+fn three_facets_give_the_same_pairs_under_both_rules() {
+    let (v, f) = nonmanifold_sheet();
+    let spine = |s: &ControlShape<f64, 3>| {
+        let mut p: Vec<([usize; 2], u32)> = s
+            .pairs()
+            .iter()
+            .filter(|p| p.ridge().contains(&0) && p.ridge().contains(&1))
+            .map(|p| {
+                let mut q = p.facets;
+                q.sort();
+                (q, p.multiplicity)
+            })
+            .collect();
+        p.sort();
+        p
+    };
+    let a = ControlShape::new(v.clone(), f.clone()).unwrap();
+    let b = ControlShape::with_rule(v, f, PairingRule::EveryPairOnce).unwrap();
+    assert_eq!(spine(&a), vec![([0, 1], 1), ([0, 2], 1), ([1, 2], 1)]);
+    assert_eq!(spine(&a), spine(&b));
+}
