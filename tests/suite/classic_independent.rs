@@ -44,3 +44,80 @@ fn discrete_harmonic_equals_the_cotangent_formula() {
         }
     }
 }
+
+/// Discrete harmonic coordinates can be negative inside a convex polygon (only the Wachspress
+/// and mean value members are positive on every convex polygon; on polygons inscribed in a
+/// circle discrete harmonic coordinates equal Wachspress'): inside a regular hexagon stretched
+/// threefold, near the middle of a long side, some coordinates are negative, while Wachspress
+/// and mean value coordinates stay positive everywhere inside.
+#[test]
+fn discrete_harmonic_can_be_negative_inside_a_convex_polygon() {
+    let v: Vec<Point<f64, 2>> = regular_polygon(6, 1.0)
+        .iter()
+        .map(|p| Point::from([3.0 * p[0], p[1]]))
+        .collect();
+    let dh = FloaterHormannKos::discrete_harmonic(v.clone()).unwrap();
+    let wp = FloaterHormannKos::wachspress(v.clone()).unwrap();
+    let mv = gbc::MeanValue2d::new(v.clone()).unwrap();
+    let mut min = f64::INFINITY;
+    for j in 0..40 {
+        for i in 0..40 {
+            let x = Point::from([-2.9 + 5.8 * i as f64 / 39.0, -0.85 + 1.7 * j as f64 / 39.0]);
+            // Inside: positive Wachspress coordinates (they are positive exactly inside).
+            let w = eval(&wp, x);
+            if w.iter().any(|c| *c <= 0.0) {
+                continue;
+            }
+            assert!(eval(&mv, x).iter().all(|c| *c > 0.0));
+            min = eval(&dh, x).iter().fold(min, |m, c| m.min(*c));
+        }
+    }
+    eprintln!("discrete harmonic minimum inside the stretched hexagon: {min:.4}");
+    assert!(min < -1e-2, "{min}");
+    // On the regular (inscribed) octagon, discrete harmonic = Wachspress.
+    let v = regular_polygon(8, 1.0);
+    let (dh, wp) = (
+        FloaterHormannKos::discrete_harmonic(v.clone()).unwrap(),
+        FloaterHormannKos::wachspress(v).unwrap(),
+    );
+    let mut rng = Rng(23);
+    for _ in 0..100 {
+        let x = rng.point::<2>(0.6);
+        assert!(max_diff(&eval(&dh, x), &eval(&wp, x)) < 1e-13);
+    }
+}
+
+/// Wachspress coordinates are affinely invariant: under X -> A X + t every area is multiplied
+/// by det A, so every w_i = C_i / (A_{i-1} A_i) by 1 / det A. Mean value and discrete harmonic
+/// coordinates, and the family of Yan and Schaefer, measure lengths, and a shear changes them.
+#[test]
+fn wachspress_is_affinely_invariant_and_the_others_are_not() {
+    let v = perturb(&regular_polygon(6, 1.0), &mut Rng(21), 0.05);
+    let map = |p: &Point<f64, 2>| Point::from([2.0 * p[0] + 0.7 * p[1] + 0.3, 0.5 * p[1] - 1.0]);
+    let mapped: Vec<Point<f64, 2>> = v.iter().map(map).collect();
+    let (w, w2) = (
+        FloaterHormannKos::wachspress(v.clone()).unwrap(),
+        FloaterHormannKos::wachspress(mapped.clone()).unwrap(),
+    );
+    let (m, m2) = (
+        gbc::MeanValue2d::new(v.clone()).unwrap(),
+        gbc::MeanValue2d::new(mapped.clone()).unwrap(),
+    );
+    let (d, d2) = (
+        FloaterHormannKos::discrete_harmonic(v.clone()).unwrap(),
+        FloaterHormannKos::discrete_harmonic(mapped.clone()).unwrap(),
+    );
+    let ours = gbc::YanSchaefer::standard(gbc::ControlShape::polygon(v.clone()).unwrap()).unwrap();
+    let ours2 = gbc::YanSchaefer::standard(gbc::ControlShape::polygon(mapped).unwrap()).unwrap();
+    let mut rng = Rng(22);
+    let (mut dm, mut dd, mut dy) = (0.0f64, 0.0f64, 0.0f64);
+    for _ in 0..100 {
+        let x = rng.point::<2>(0.5);
+        assert!(max_diff(&eval(&w, x), &eval(&w2, map(&x))) < 1e-13);
+        dm = dm.max(max_diff(&eval(&m, x), &eval(&m2, map(&x))));
+        dd = dd.max(max_diff(&eval(&d, x), &eval(&d2, map(&x))));
+        dy = dy.max(max_diff(&eval(&ours, x), &eval(&ours2, map(&x))));
+    }
+    eprintln!("after a shear: mean value changes by {dm:.3}, discrete harmonic by {dd:.3}, ours by {dy:.3}");
+    assert!(dm > 1e-3 && dd > 1e-3 && dy > 1e-3);
+}

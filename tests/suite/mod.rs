@@ -2,6 +2,7 @@ pub mod common;
 pub mod dd;
 
 mod accuracy;
+mod accuracy_far;
 mod batch;
 mod blend;
 mod boundary;
