@@ -202,3 +202,35 @@ fn literal_weights_in_both_arithmetics() {
         assert!(((b.total - closed) / closed).to_f64().abs() < 1e-28);
     }
 }
+
+/// The reference's limit: the literal d in double-double cancels near a facet, keeping about
+/// 32 - 2 log10(L / h) digits, so `closed_form_w` is exact to rounding at 1e-8 from an edge of
+/// the unit square but reports about 1e-9 at 1e-12 and 1e-6 at 1e-14: the reference's error,
+/// not the crate's (the crate's W matches the stable form there).
+#[test]
+fn closed_form_w_near_a_facet_is_limited_by_the_literal_d() {
+    let square = ControlShape::polygon([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]).unwrap();
+    let c = YanSchaefer::standard(square).unwrap();
+    let at = |h: f64| {
+        verify::closed_form_w(&c, &[Point::from([0.3, h])])
+            .unwrap()
+            .worst
+    };
+    let (r8, r12, r14) = (at(1e-8), at(1e-12), at(1e-14));
+    eprintln!("closed form of W at 1e-8, 1e-12, 1e-14: {r8:.2e}, {r12:.2e}, {r14:.2e}");
+    assert!(r8 < 1e-14);
+    assert!(r12 > 1e-11 && r12 < 1e-7);
+    assert!(r14 > 1e-8 && r14 < 1e-4);
+    // With the cancellation-free d the reference agrees with the crate at 1e-14 too.
+    let stable = Literal::of(&c).with_d_form(gbc::verify::DForm::Stable);
+    let x = Point::from([0.3, 1e-14]);
+    let closed = stable.closed_form_w::<DoubleDouble>(&x).unwrap();
+    let mut w = vec![0.0; 4];
+    let total = c.weights(&x, &mut Workspace::new(), &mut w).unwrap();
+    assert!(
+        (DoubleDouble::new(total) / closed - DoubleDouble::ONE)
+            .to_f64()
+            .abs()
+            < 1e-13
+    );
+}
