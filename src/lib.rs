@@ -22,7 +22,7 @@
 //! The crate is organised one module per idea:
 //! - [`simplex`]: volumes and barycentric coordinates of simplices (the building block);
 //! - [`ControlShape`] and [`FacetPair`]: vertices, facets and the pairs of facets that share a
-//!   ridge (the pairing rule is documented on [`ControlShape::new`]);
+//!   ridge (the pairing rules are documented on [`PairingRule`]);
 //! - [`YanSchaefer`]: the coordinate family, with its weight function `c` ([`Weighting`]) and
 //!   fall-off exponent `beta`;
 //! - [`classic`]: Wachspress, mean value and discrete harmonic coordinates
@@ -31,6 +31,8 @@
 //!   cross-polytopes, simplex boundaries);
 //! - [`batch`]: many points at once, sequentially, streamed, or in parallel (feature `rayon`);
 //! - [`Binding`]: cage deformation (bind points once, move the cage repeatedly);
+//! - [`verify`]: the paper's formulas evaluated literally in double-double, and checks of its
+//!   identities on your own shapes and points (worst residual, and where);
 //! - [`BarycentricCoordinates`]: the interface that every construction implements, evaluated into
 //!   caller-owned buffers with a reusable [`Workspace`].
 #![forbid(unsafe_code)]
