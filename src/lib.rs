@@ -45,11 +45,15 @@ mod coordinates;
 mod deform;
 mod error;
 mod family;
+mod kernel;
 mod lanes;
-mod planar;
+mod located;
+mod num;
+mod power;
 mod shape;
 pub mod shapes;
 pub mod simplex;
+mod tolerance;
 pub mod verify;
 
 pub use classic::{FloaterHormannKos, MeanValue2d, MeanValue3d};

@@ -2,7 +2,9 @@
 //! kind): the sheet, one basis function on a plane across it under each rule, and their
 //! difference.
 
+use crate::plot::{caption, field_image, row, stack, titled, Scale};
 use crate::raster::{render_mesh, Image, Rgb, BLACK, WHITE};
+use crate::scenes::{save, with_bar};
 use crate::Config;
 use gbc::batch::coordinate_matrix;
 use gbc::{BarycentricCoordinates, ControlShape, PairingRule, Point, Weighting, YanSchaefer};
@@ -52,66 +54,6 @@ fn edge_counts(f: &[[usize; 3]]) -> HashMap<[usize; 2], usize> {
         }
     }
     m
-}
-
-/// A colour for `t` in [0, 1] from a gradient.
-fn colour(map: colorous::Gradient, t: f64) -> Rgb {
-    let c = map.eval_continuous(t.clamp(0.0, 1.0));
-    Rgb(c.r, c.g, c.b)
-}
-
-/// A field panel over the plane z = `z0` (window [-h, h]^2) with level lines every `step`,
-/// the zero level in magenta, and a colour bar below (the range `lo..hi`, ticks at the ends
-/// and at zero).
-fn field_panel(
-    values: &[f64],
-    px: usize,
-    lo: f64,
-    hi: f64,
-    step: f64,
-    map: colorous::Gradient,
-) -> Image {
-    let bar = (px / 14).max(6);
-    let mut img = Image::new(px, px + 2 * bar, WHITE);
-    let level = |v: f64| (v / step).floor() as i64;
-    for j in 0..px {
-        for i in 0..px {
-            let v = values[j * px + i];
-            let mut c = colour(map, (v - lo) / (hi - lo));
-            let nb = [(i + 1, j), (i, j + 1)];
-            let crosses = |w: f64| level(w) != level(v);
-            let zero = |w: f64| (w < 0.0) != (v < 0.0);
-            if nb
-                .iter()
-                .filter(|(a, b)| *a < px && *b < px)
-                .any(|&(a, b)| zero(values[b * px + a]))
-            {
-                c = Rgb(230, 0, 200);
-            } else if nb
-                .iter()
-                .filter(|(a, b)| *a < px && *b < px)
-                .any(|&(a, b)| crosses(values[b * px + a]))
-            {
-                c = Rgb(c.0 / 2, c.1 / 2, c.2 / 2);
-            }
-            img.set(i as i64, j as i64, c);
-        }
-    }
-    // The colour bar: lo at the left, hi at the right; black ticks at the ends and at 0.
-    let y0 = px + bar / 2;
-    for i in 0..px {
-        let c = colour(map, i as f64 / (px - 1) as f64);
-        for y in y0..y0 + bar {
-            img.set(i as i64, y as i64, c);
-        }
-    }
-    let zero_at = ((0.0 - lo) / (hi - lo) * (px - 1) as f64).round() as i64;
-    for x in [0, zero_at, px as i64 - 1] {
-        for y in y0 as i64 - 2..(y0 + bar) as i64 + 2 {
-            img.set(x, y, BLACK);
-        }
-    }
-    img
 }
 
 /// The sheet in 3D: triangles shaded, edges coloured by how many triangles share them, the
@@ -239,31 +181,51 @@ pub fn figure(cfg: &Config) -> Result<(), Box<dyn Error>> {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(*v), b.max(*v))
         });
-    println!("basis function range on the plane: {lo:.3} to {hi:.3}");
-    let mut panels = vec![sheet_view(&v, &f, z0, px)];
-    for (values, lo, hi, step, map) in [
-        (&basis[0], -0.4, 0.8, 0.05, colorous::VIRIDIS),
-        (&basis[1], -0.4, 0.8, 0.05, colorous::VIRIDIS),
-        (&diff, -0.15, 0.15, 0.02, colorous::RED_BLUE),
-    ] {
-        let mut p = field_panel(values, px, lo, hi, step, map);
-        draw_trace(&mut p, &v, &f, z0, half, px);
-        panels.push(p);
-    }
-    let gap = 6;
-    let w = panels.iter().map(|p| p.w).sum::<usize>() + gap * (panels.len() + 1);
-    let h = panels.iter().map(|p| p.h).max().unwrap_or(0) + 2 * gap;
-    let mut img = Image::new(w, h, WHITE);
-    let mut x = gap;
-    for p in &panels {
-        img.blit(p, x, gap);
-        x += p.w + gap;
-    }
-    let path = cfg.out.join("pairing_rules_sheet.png");
-    img.save(&path)?;
-    println!(
-        "{}: the two pairing rules on a sheet with manifold and non-manifold edges (largest difference of the basis function on the plane: {largest:.3})",
-        path.display()
+    let ts = cfg.text();
+    let (scale, ticks) = (
+        Scale::new(-0.5, 1.0, 0.05),
+        [-0.5, -0.25, 0.0, 0.25, 0.5, 1.0],
     );
+    let (dscale, dticks) = (Scale::new(-0.15, 0.15, 0.02), [-0.15, -0.1, 0.0, 0.1, 0.15]);
+    let panel = |values: &[f64], scale: &Scale, title: &str| {
+        let vals: Vec<Option<f64>> = values.iter().map(|v| Some(*v)).collect();
+        let mut img = field_image(px, &vals, scale, ts);
+        draw_trace(&mut img, &v, &f, z0, half, px);
+        titled(&img, title, ts)
+    };
+    let sheet = titled(&sheet_view(&v, &f, z0, px), "the sheet", ts);
+    let rules = with_bar(
+        cfg,
+        &row(&[
+            sheet,
+            panel(&basis[0], &scale, "consecutive, both sides"),
+            panel(&basis[1], &scale, "every pair once"),
+        ]),
+        &scale,
+        &ticks,
+        "λ",
+    );
+    let difference = with_bar(
+        cfg,
+        &row(&[panel(&diff, &dscale, "every pair once - default")]),
+        &dscale,
+        &dticks,
+        "diff.",
+    );
+    let top = row(&[rules, difference]);
+    let text = caption(
+        top.w,
+        &[
+            "red: spine edges (3 triangles); blue: 2 triangles; grey: 1 (border); magenta: the plane z = 0.1".into(),
+            format!("on the plane: λ of the spine vertex at z = 0 (c = 1, β = 2); black: the sheet's trace; largest difference {largest:.3}"),
+        ],
+        ts,
+    );
+    save(
+        cfg,
+        "pairing_rules_sheet.png",
+        &stack(&[top, text]),
+        &format!("the two pairing rules on a sheet with manifold and non-manifold edges (largest difference of the basis function on the plane: {largest:.3}; its range {lo:.3} to {hi:.3})"),
+    )?;
     Ok(())
 }

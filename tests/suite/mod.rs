@@ -6,6 +6,7 @@ mod accuracy_far;
 mod batch;
 mod blend;
 mod boundary;
+mod boundary_reports;
 mod claims;
 mod classic;
 mod classic_independent;

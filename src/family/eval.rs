@@ -1,0 +1,219 @@
+//! The family's generic evaluation for one point: the per-point quantities, the boundary
+//! (exact values at vertices and on facets), the weights rescaled by the smallest `d1 d2`, the
+//! log-domain fallback for the extreme range, and the unscaled homogeneous weights.
+
+use super::build::Pair;
+use super::formulas::{builtin_c, pair_weight};
+use super::passes::PointData;
+use super::weighting::PairC;
+use super::YanSchaefer;
+use crate::coordinates::Workspace;
+use crate::error::EvalError;
+use crate::located::{unit_coordinates, Location};
+use crate::tolerance::largest_finite;
+use crate::{Point, Real};
+
+/// The point's coordinates as the formulas take them.
+#[inline(always)]
+fn coords<T: Real, const N: usize>(p: &Point<T, N>) -> [T; N] {
+    p.data.0[0]
+}
+
+impl<T: Real, const N: usize> YanSchaefer<T, N> {
+    /// The scalars the one-point path needs: the per-point quantities and a log-weight per
+    /// pair (for the fallback).
+    pub(super) fn scratch_len(&self) -> usize {
+        self.point_data_len() + self.geometry.pairs.len()
+    }
+
+    /// Fills the per-point quantities and returns where the point is: at a vertex of an
+    /// active facet (hit exactly), on the active facet with the smallest `d` (if that `d` is at
+    /// most the on-facet tolerance; the index is into the active facets), or off the boundary.
+    fn prepare(&self, x: &Point<T, N>, s: &mut PointData<'_, T, N>) -> Location {
+        let (at_vertex, dmin) = self.per_point(coords(x), s);
+        if at_vertex {
+            let zero = |v: usize| s.diffs[v].iter().all(|c| *c == T::zero());
+            if let Some(&v) = self.geometry.boundary_vertices.iter().find(|&&v| zero(v)) {
+                return Location::Vertex(v);
+            }
+        }
+        if dmin <= self.on_facet {
+            // The first facet with the smallest d.
+            if let Some(f) = s.d.iter().position(|d| *d == dmin) {
+                return Location::Facet(f);
+            }
+        }
+        Location::Off
+    }
+
+    /// Barycentric coordinates of `x` in an active facet, from the in-plane face distances.
+    fn facet_coordinates(&self, fi: usize, s: &PointData<'_, T, N>, out: &mut [T]) {
+        let f = &self.geometry.facets[fi];
+        let mut total = T::zero();
+        let mut vals = [T::zero(); N];
+        for (val, face) in vals.iter_mut().zip(&f.faces) {
+            let d = &s.diffs[face.reference];
+            *val = face.k
+                * face
+                    .inward
+                    .iter()
+                    .zip(d)
+                    .fold(T::zero(), |a, (x, y)| a + *x * *y);
+            total += *val;
+        }
+        out.iter_mut().for_each(|o| *o = T::zero());
+        for (i, &v) in f.vertices.iter().enumerate() {
+            out[v] += vals[i] / total;
+        }
+    }
+
+    /// The pair's `c`: the built-in weight relative to `c_ref`, or the user's function (an
+    /// error unless finite and positive).
+    fn pair_c(&self, p: &Pair<T, N>, x: &Point<T, N>, centre: T, c_ref: T) -> Result<T, EvalError> {
+        if let Some(c) = builtin_c(&self.c, centre, c_ref) {
+            return Ok(c);
+        }
+        match &self.c {
+            PairC::Custom(f) => {
+                let c = f(p.source, x);
+                if c.is_finite() && c > T::zero() {
+                    Ok(c)
+                } else {
+                    Err(EvalError::InvalidWeight { pair: p.source })
+                }
+            }
+            _ => Ok(T::one()),
+        }
+    }
+
+    /// [`Self::sweep`] with a weight that may fail: the first error, if any.
+    fn try_sweep(
+        &self,
+        s: &PointData<'_, T, N>,
+        out: &mut [T],
+        mut omega: impl FnMut(usize, &Pair<T, N>) -> Result<T, EvalError>,
+    ) -> Result<T, EvalError> {
+        let mut error = None;
+        let total = self.sweep(s, out, |pi, p| match omega(pi, p) {
+            Ok(w) => w,
+            Err(e) => {
+                error.get_or_insert(e);
+                T::one()
+            }
+        });
+        error.map_or(Ok(total), Err)
+    }
+
+    fn normalize(out: &mut [T], total: T) -> bool {
+        if total <= T::zero() || !total.is_finite() {
+            return false;
+        }
+        let inv = T::one() / total;
+        let mut ok = true;
+        for o in out.iter_mut() {
+            *o *= inv;
+            ok &= o.is_finite();
+        }
+        ok
+    }
+
+    /// Writes the boundary coordinates for `location` (from [`Self::prepare`]) into `out`;
+    /// whether the point is on the boundary.
+    fn boundary(&self, location: Location, s: &PointData<'_, T, N>, out: &mut [T]) -> bool {
+        match location {
+            Location::Vertex(v) => unit_coordinates(out, v),
+            Location::Facet(f) => self.facet_coordinates(f, s, out),
+            Location::Off => return false,
+        }
+        true
+    }
+
+    /// The generic evaluation, with weights rescaled by the smallest `d1 d2` and a log-domain
+    /// fallback.
+    pub(super) fn evaluate_rescaled(
+        &self,
+        x: &Point<T, N>,
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+    ) -> Result<(), EvalError> {
+        let (_, scalars) = workspace.buffers(0, self.scratch_len());
+        let (mut s, logs) = self.point_data(scalars);
+        let location = self.prepare(x, &mut s);
+        if self.boundary(location, &s, out) {
+            return Ok(());
+        }
+        let (c_ref, qmin) = self.rescaling(&s);
+        let total = self.try_sweep(&s, out, |_, p| {
+            let c = self.pair_c(p, x, s.centre[p.ridge], c_ref)?;
+            Ok(pair_weight(
+                c,
+                self.fall_off,
+                qmin,
+                s.d[p.facets[0]],
+                s.d[p.facets[1]],
+            ))
+        })?;
+        if Self::normalize(out, total) {
+            return Ok(());
+        }
+        // Extreme range: recompute the weights in the log domain.
+        let mut lmax = -largest_finite::<T>();
+        for (p, l) in self.geometry.pairs.iter().zip(logs.iter_mut()) {
+            let c = self.pair_c(p, x, s.centre[p.ridge], c_ref)?;
+            *l = c.ln() - self.beta * (s.d[p.facets[0]].ln() + s.d[p.facets[1]].ln());
+            lmax = lmax.max(*l);
+        }
+        let logs = &*logs;
+        let total = self.sweep(&s, out, |pi, _| (logs[pi] - lmax).exp());
+        if Self::normalize(out, total) {
+            Ok(())
+        } else {
+            Err(EvalError::OutOfRange)
+        }
+    }
+
+    /// The unscaled homogeneous weights, by the generic path (see the trait method).
+    pub(super) fn raw_weights(
+        &self,
+        x: &Point<T, N>,
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+    ) -> Result<T, EvalError> {
+        let (_, scalars) = workspace.buffers(0, self.scratch_len());
+        let (mut s, _) = self.point_data(scalars);
+        let location = match self.prepare(x, &mut s) {
+            Location::Facet(f) => Location::Facet(self.geometry.facets[f].source),
+            other => other,
+        };
+        if let Some(error) = location.boundary_error(|v| self.facet_of_vertex(v)) {
+            return Err(error);
+        }
+        // Undo the scaling by L: d ~ L^(N-1), V ~ L^N, c ~ L^alpha.
+        let d_unit = self.scale.powi(N as i32 - 1);
+        let c_ref = match self.c {
+            PairC::Distance(_) => T::one() / self.scale,
+            _ => T::one(),
+        };
+        self.try_sweep(&s, out, |_, p| {
+            let c = self.pair_c(p, x, s.centre[p.ridge], c_ref)?;
+            let q = s.d[p.facets[0]] * d_unit * s.d[p.facets[1]] * d_unit;
+            Ok(c / q.powf(self.beta))
+        })?;
+        let v_unit = self.scale.powi(N as i32);
+        let mut total = T::zero();
+        for o in out.iter_mut() {
+            *o *= v_unit;
+            total += *o;
+        }
+        Ok(total)
+    }
+
+    /// A facet of the shape that contains vertex `v` (the first one).
+    pub(super) fn facet_of_vertex(&self, v: usize) -> usize {
+        self.shape
+            .facets()
+            .iter()
+            .position(|f| f.contains(&v))
+            .unwrap_or(0)
+    }
+}
