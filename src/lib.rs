@@ -22,7 +22,7 @@
 //! The crate is organised one module per idea:
 //! - [`simplex`]: volumes and barycentric coordinates of simplices (the building block);
 //! - [`ControlShape`] and [`FacetPair`]: vertices, facets and the pairs of facets that share a
-//!   ridge (the pairing rule is documented on [`ControlShape::new`]);
+//!   ridge (the pairing rules are documented on [`PairingRule`]);
 //! - [`YanSchaefer`]: the coordinate family, with its weight function `c` ([`Weighting`]) and
 //!   fall-off exponent `beta`;
 //! - [`classic`]: Wachspress, mean value and discrete harmonic coordinates
@@ -31,6 +31,8 @@
 //!   cross-polytopes, simplex boundaries);
 //! - [`batch`]: many points at once, sequentially, streamed, or in parallel (feature `rayon`);
 //! - [`Binding`]: cage deformation (bind points once, move the cage repeatedly);
+//! - [`verify`]: the paper's formulas evaluated literally in double-double, and checks of its
+//!   identities on your own shapes and points (worst residual, and where);
 //! - [`BarycentricCoordinates`]: the interface that every construction implements, evaluated into
 //!   caller-owned buffers with a reusable [`Workspace`].
 #![forbid(unsafe_code)]
@@ -53,13 +55,14 @@ mod shape;
 pub mod shapes;
 pub mod simplex;
 mod tolerance;
+pub mod verify;
 
 pub use classic::{FloaterHormannKos, MeanValue2d, MeanValue3d};
 pub use coordinates::{BarycentricCoordinates, Workspace};
 pub use deform::Binding;
 pub use error::{EvalError, ShapeError};
 pub use family::{Weighting, YanSchaefer};
-pub use shape::{ControlShape, FacetPair};
+pub use shape::{ControlShape, FacetPair, PairingRule};
 
 /// The scalar types the crate computes with: any [`nalgebra::RealField`] that is `Copy`
 /// (`f32`, `f64`, and e.g. dual numbers from `num-dual`).
@@ -93,11 +96,14 @@ mod book {
     chapter!(Barycentric, "01-barycentric.md");
     chapter!(FloaterHormannKos, "02-fhk.md");
     chapter!(Construction2d, "03-construction-2d.md");
-    chapter!(Blend, "04-blend.md");
-    chapter!(HigherDimensions, "05-higher-dimensions.md");
+    chapter!(HigherDimensions, "04-higher-dimensions.md");
+    chapter!(Blend, "05-blend.md");
     chapter!(Shapes, "06-shapes.md");
     chapter!(Numerics, "07-numerics.md");
     chapter!(Comparisons, "08-comparisons.md");
     chapter!(Using, "09-using.md");
     chapter!(Performance, "10-performance.md");
+    chapter!(Properties, "11-properties.md");
+    chapter!(Verify, "12-verify.md");
+    chapter!(Solutions, "solutions.md");
 }
