@@ -334,8 +334,12 @@ impl<const N: usize> Literal<N> {
                 });
                 Ok(dot(&e, &e).sqrt().powf(*alpha))
             }
-            Weighting::Custom(f) => {
-                let c = f(pair, x);
+            Weighting::Custom(_) | Weighting::CustomWithGradient(_) => {
+                let c = match &self.weighting {
+                    Weighting::Custom(f) => f(pair, x),
+                    Weighting::CustomWithGradient(f) => f(pair, x).0,
+                    _ => 1.0,
+                };
                 if c.is_finite() && c > 0.0 {
                     Ok(A::from_f64(c))
                 } else {
