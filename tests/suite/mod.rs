@@ -1,5 +1,6 @@
 pub mod common;
 pub mod dd;
+pub mod gradient_reference;
 
 mod accuracy;
 mod accuracy_far;
@@ -12,6 +13,7 @@ mod classic;
 mod classic_independent;
 mod deform;
 mod errors;
+mod gradient_accuracy;
 mod gradients;
 mod identities;
 mod invariance;
