@@ -15,8 +15,9 @@ pub struct Workspace<T: Real, const N: usize> {
     scalars: Vec<T>,
     /// Scratch of the kernels that evaluate several points at a time.
     pub(crate) lanes: Vec<Lanes<T>>,
-    /// Scratch of the gradient evaluations.
+    /// Scratch of the gradient evaluations, for one point and for several at a time.
     pub(crate) duals: Vec<Dual<T, N>>,
+    pub(crate) dual_lanes: Vec<Dual<Lanes<T>, N>>,
 }
 
 impl<T: Real, const N: usize> Workspace<T, N> {
@@ -27,6 +28,7 @@ impl<T: Real, const N: usize> Workspace<T, N> {
             scalars: Vec::new(),
             lanes: Vec::new(),
             duals: Vec::new(),
+            dual_lanes: Vec::new(),
         }
     }
 

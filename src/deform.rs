@@ -17,6 +17,10 @@ pub struct Binding<T: Real> {
     vertex_count: usize,
     /// Row-major, one row of coordinates per bound point.
     coordinates: Vec<T>,
+    /// For a binding made [`with_gradients`](Binding::with_gradients): per bound point and
+    /// vertex, `d lambda_v / d x_k` for `k < dimension`.
+    gradients: Vec<T>,
+    dimension: usize,
 }
 
 impl<T: Real> Binding<T> {
@@ -31,6 +35,54 @@ impl<T: Real> Binding<T> {
         Ok(Self {
             vertex_count,
             coordinates,
+            gradients: Vec::new(),
+            dimension: 0,
+        })
+    }
+
+    /// Binds `points` with the coordinates' gradients too, so that
+    /// [`jacobians`](Binding::jacobians) can give the deformation's Jacobian at every bound
+    /// point. Fails with the first point's error of
+    /// [`evaluate_with_gradients`](BarycentricCoordinates::evaluate_with_gradients) (e.g. a
+    /// point on the cage's boundary, where the gradient jumps).
+    pub fn with_gradients<const N: usize, C>(
+        coords: &C,
+        points: &[Point<T, N>],
+    ) -> Result<Self, EvalError>
+    where
+        C: BarycentricCoordinates<T, N> + ?Sized,
+    {
+        let vertex_count = coords.vertex_count();
+        let mut coordinates = vec![T::zero(); points.len() * vertex_count];
+        let mut gradients = vec![T::zero(); points.len() * vertex_count * N];
+        crate::batch::gradient_batch(coords, points, &mut coordinates, &mut gradients)?;
+        Ok(Self {
+            vertex_count,
+            coordinates,
+            gradients,
+            dimension: N,
+        })
+    }
+
+    /// [`Binding::with_gradients`] on all cores (rayon): the same values, bit for bit.
+    #[cfg(feature = "rayon")]
+    pub fn par_with_gradients<const N: usize, C>(
+        coords: &C,
+        points: &[Point<T, N>],
+    ) -> Result<Self, EvalError>
+    where
+        T: Send + Sync,
+        C: BarycentricCoordinates<T, N> + Sync + ?Sized,
+    {
+        let vertex_count = coords.vertex_count();
+        let mut coordinates = vec![T::zero(); points.len() * vertex_count];
+        let mut gradients = vec![T::zero(); points.len() * vertex_count * N];
+        crate::batch::par_gradient_batch(coords, points, &mut coordinates, &mut gradients)?;
+        Ok(Self {
+            vertex_count,
+            coordinates,
+            gradients,
+            dimension: N,
         })
     }
 
@@ -47,6 +99,8 @@ impl<T: Real> Binding<T> {
         Ok(Self {
             vertex_count,
             coordinates,
+            gradients: Vec::new(),
+            dimension: 0,
         })
     }
 
@@ -129,6 +183,104 @@ impl<T: Real> Binding<T> {
             p += v * *l;
         }
         p
+    }
+
+    /// Whether the binding carries the coordinates' gradients (made with
+    /// [`with_gradients`](Binding::with_gradients)).
+    pub fn has_gradients(&self) -> bool {
+        self.dimension != 0
+    }
+
+    /// The Jacobian `J = sum_v P'_v (grad lambda_v)^T` of the deformation map at every bound
+    /// point, for the cage vertices at `cage`, written into `out` (one `N x N` matrix per bound
+    /// point: `J[(j, k)] = d y_j / d x_k`). Carry normals with the inverse transpose of `J`.
+    ///
+    /// Fails with [`EvalError::NoGradients`] if the binding was made without gradients (or in
+    /// another dimension), and [`EvalError::BufferLength`] for wrong lengths.
+    pub fn jacobians_into<const N: usize>(
+        &self,
+        cage: &[Point<T, N>],
+        out: &mut [nalgebra::SMatrix<T, N, N>],
+    ) -> Result<(), EvalError> {
+        self.check_jacobians::<N>(cage, out.len())?;
+        let n = self.vertex_count;
+        if n == 0 {
+            return Ok(());
+        }
+        for (j, grads) in out.iter_mut().zip(self.gradients.chunks_exact(n * N)) {
+            *j = Self::jacobian(grads, cage);
+        }
+        Ok(())
+    }
+
+    /// [`Binding::jacobians_into`] on all cores (rayon): the same matrices, bit for bit.
+    #[cfg(feature = "rayon")]
+    pub fn par_jacobians_into<const N: usize>(
+        &self,
+        cage: &[Point<T, N>],
+        out: &mut [nalgebra::SMatrix<T, N, N>],
+    ) -> Result<(), EvalError>
+    where
+        T: Send + Sync,
+    {
+        use rayon::prelude::*;
+        self.check_jacobians::<N>(cage, out.len())?;
+        let n = self.vertex_count;
+        if n == 0 {
+            return Ok(());
+        }
+        out.par_iter_mut()
+            .zip(self.gradients.par_chunks_exact(n * N))
+            .with_min_len(crate::tolerance::PARALLEL_MIN_DEFORM)
+            .for_each(|(j, grads)| *j = Self::jacobian(grads, cage));
+        Ok(())
+    }
+
+    /// The Jacobians of [`Binding::jacobians_into`] in a new vector.
+    pub fn jacobians<const N: usize>(
+        &self,
+        cage: &[Point<T, N>],
+    ) -> Result<Vec<nalgebra::SMatrix<T, N, N>>, EvalError> {
+        let mut out = vec![nalgebra::SMatrix::<T, N, N>::zeros(); self.len()];
+        self.jacobians_into(cage, &mut out)?;
+        Ok(out)
+    }
+
+    fn check_jacobians<const N: usize>(
+        &self,
+        cage: &[Point<T, N>],
+        len: usize,
+    ) -> Result<(), EvalError> {
+        if self.dimension != N {
+            return Err(EvalError::NoGradients);
+        }
+        if cage.len() != self.vertex_count {
+            return Err(EvalError::BufferLength {
+                expected: self.vertex_count,
+                found: cage.len(),
+            });
+        }
+        if len != self.len() {
+            return Err(EvalError::BufferLength {
+                expected: self.len(),
+                found: len,
+            });
+        }
+        Ok(())
+    }
+
+    /// `sum_v P'_v (grad lambda_v)^T` for one bound point (its gradients, `n x N`).
+    #[inline]
+    fn jacobian<const N: usize>(grads: &[T], cage: &[Point<T, N>]) -> nalgebra::SMatrix<T, N, N> {
+        let mut j = nalgebra::SMatrix::<T, N, N>::zeros();
+        for (p, g) in cage.iter().zip(grads.chunks_exact(N)) {
+            for k in 0..N {
+                for r in 0..N {
+                    j[(r, k)] += p[r] * g[k];
+                }
+            }
+        }
+        j
     }
 
     /// The bound points for the cage vertices at `cage`, in a new vector.

@@ -8,7 +8,10 @@
 //! kernel's range, a non-finite point — is reported in the returned bit mask, and the driver
 //! evaluates that point alone.
 
-use crate::coordinates::{evaluate_each, rows_fit, BarycentricCoordinates, Workspace};
+use crate::coordinates::{
+    evaluate_each, gradient_rows_fit, gradients_each, rows_fit, BarycentricCoordinates, Workspace,
+};
+use crate::dual::Dual;
 use crate::error::EvalError;
 use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
 use crate::num::Num;
@@ -78,6 +81,165 @@ where
     workspace.lanes = scratch;
     let done = result?;
     evaluate_each(coords, &points[done..], workspace, &mut out[done * n..])
+}
+
+/// A kernel that evaluates the coordinates and their gradients at [`LANES`] points at once.
+pub(crate) trait GradientKernel<T: Real, const N: usize> {
+    /// The scratch [`GradientKernel::gradient_block`] needs.
+    fn gradient_scratch_len(&self) -> usize;
+
+    /// The coordinates at `x[i]` into `rows[i]` and their gradients into `grads[i]` (`n` and
+    /// `n * N` values, as one-point evaluation writes them), using `scratch`. Returns a bit
+    /// mask of the lanes the caller must evaluate one by one. `#[inline(always)]`, as
+    /// [`BlockKernel::evaluate_block`].
+    fn gradient_block(
+        &self,
+        x: &[Point<T, N>; LANES],
+        rows: [&mut [T]; LANES],
+        grads: [&mut [T]; LANES],
+        scratch: &mut [Dual<Lanes<T>, N>],
+    ) -> u32;
+}
+
+/// [`BarycentricCoordinates::gradient_rows`] with a gradient kernel, as [`run_blocks`] does for
+/// values: four points at a time, the lanes handed back and the last points through
+/// `coords.evaluate_with_gradients`.
+pub(crate) fn run_gradient_blocks<T, const N: usize, C, K>(
+    coords: &C,
+    kernel: &K,
+    points: &[Point<T, N>],
+    workspace: &mut Workspace<T, N>,
+    out: &mut [T],
+    gradients: &mut [T],
+) -> Result<(), EvalError>
+where
+    T: Real,
+    C: BarycentricCoordinates<T, N> + ?Sized,
+    K: GradientKernel<T, N>,
+{
+    let n = coords.vertex_count();
+    if !gradient_rows_fit::<N>(n, points.len(), out.len(), gradients.len())? {
+        return Ok(());
+    }
+    let mut scratch = std::mem::take(&mut workspace.dual_lanes);
+    let zero = Dual::new(Lanes::zero(), [Lanes::zero(); N]);
+    scratch.resize(kernel.gradient_scratch_len(), zero);
+    let result = pulp::Arch::new().dispatch(GradientRows {
+        kernel,
+        n,
+        points,
+        out: &mut *out,
+        gradients: &mut *gradients,
+        scratch: &mut scratch,
+        single: |i: usize, row: &mut [T], grad: &mut [T]| {
+            coords.evaluate_with_gradients(&points[i], workspace, row, grad)
+        },
+    });
+    workspace.dual_lanes = scratch;
+    let done = result?;
+    gradients_each(
+        coords,
+        &points[done..],
+        workspace,
+        &mut out[done * n..],
+        &mut gradients[done * n * N..],
+    )
+}
+
+/// The last step of a gradient kernel: from the accumulated `(w_v, grad w_v)` of every vertex
+/// (`acc`) and `(W, grad W)` (`total`), row `i` gets `lambda_v = w_v / W` and its gradient
+/// `(grad w_v - lambda_v grad W) / W` of lane `i`, for every lane that is `usable`, as the
+/// one-point path computes them; returns the bit mask of the other lanes and of those where a
+/// value or a gradient is not finite.
+#[inline(always)]
+pub(crate) fn write_gradient_rows<T: Real, const N: usize>(
+    rows: [&mut [T]; LANES],
+    grads: [&mut [T]; LANES],
+    acc: &[Dual<Lanes<T>, N>],
+    total: Dual<Lanes<T>, N>,
+    usable: LaneMask,
+) -> u32 {
+    let mut redo = 0;
+    for (i, (row, grad)) in rows.into_iter().zip(grads).enumerate() {
+        if !usable.lane(i) {
+            redo |= 1 << i;
+            continue;
+        }
+        let inv = T::one() / total.v.0[i];
+        let mut ok = inv.is_finite();
+        for ((o, g), a) in row.iter_mut().zip(grad.chunks_exact_mut(N)).zip(acc) {
+            let l = a.v.0[i] * inv;
+            *o = l;
+            ok &= l.is_finite();
+            for (k, gk) in g.iter_mut().enumerate() {
+                *gk = (a.g[k].0[i] - l * total.g[k].0[i]) * inv;
+                ok &= gk.is_finite();
+            }
+        }
+        if !ok {
+            redo |= 1 << i;
+        }
+    }
+    redo
+}
+
+/// [`run_gradient_blocks`] as an operation for `pulp`'s dispatch.
+struct GradientRows<'a, K, T: Real, const N: usize, F> {
+    kernel: &'a K,
+    n: usize,
+    points: &'a [Point<T, N>],
+    out: &'a mut [T],
+    gradients: &'a mut [T],
+    scratch: &'a mut [Dual<Lanes<T>, N>],
+    single: F,
+}
+
+impl<K, T, const N: usize, F> pulp::WithSimd for GradientRows<'_, K, T, N, F>
+where
+    K: GradientKernel<T, N>,
+    T: Real,
+    F: FnMut(usize, &mut [T], &mut [T]) -> Result<(), EvalError>,
+{
+    type Output = Result<usize, EvalError>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        let GradientRows {
+            kernel,
+            n,
+            points,
+            out,
+            gradients,
+            scratch,
+            mut single,
+        } = self;
+        if n == 0 {
+            return Ok(0);
+        }
+        let mut done = 0;
+        for ((pts, rows), grads) in points
+            .chunks_exact(LANES)
+            .zip(out.chunks_exact_mut(LANES * n))
+            .zip(gradients.chunks_exact_mut(LANES * n * N))
+        {
+            let mut split = rows.chunks_exact_mut(n);
+            let block_rows = std::array::from_fn(|_| split.next().unwrap_or_default());
+            let mut split = grads.chunks_exact_mut(n * N);
+            let block_grads = std::array::from_fn(|_| split.next().unwrap_or_default());
+            let x: [Point<T, N>; LANES] = std::array::from_fn(|i| pts[i]);
+            let redo = kernel.gradient_block(&x, block_rows, block_grads, scratch) & ALL_LANES;
+            if redo != 0 {
+                let pairs = rows.chunks_exact_mut(n).zip(grads.chunks_exact_mut(n * N));
+                for (i, (row, grad)) in pairs.enumerate() {
+                    if redo & (1 << i) != 0 {
+                        single(done + i, row, grad)?;
+                    }
+                }
+            }
+            done += LANES;
+        }
+        Ok(done)
+    }
 }
 
 /// The lanes a block kernel cannot take from the start: a point with a non-finite coordinate

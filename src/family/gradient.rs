@@ -21,6 +21,8 @@ use super::YanSchaefer;
 use crate::coordinates::Workspace;
 use crate::dual::Dual;
 use crate::error::EvalError;
+use crate::kernel::{self, GradientKernel};
+use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
 use crate::num::Num;
 use crate::tolerance::{self, largest_finite};
 use crate::{Point, Real};
@@ -38,7 +40,7 @@ pub(super) enum Scaling<V> {
 impl<T: Real, const N: usize> YanSchaefer<T, N> {
     /// The duals the gradient pass needs: the per-point quantities, a weight per pair and an
     /// accumulator per vertex.
-    pub(super) fn gradient_scratch_len(&self) -> usize {
+    pub(super) fn gradient_data_len(&self) -> usize {
         self.point_data_len() + self.geometry.pairs.len() + self.shape.vertices().len()
     }
 
@@ -164,7 +166,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         if matches!(self.c, PairC::Custom(_)) {
             return Err(EvalError::MissingWeightGradient);
         }
-        let scratch = workspace.duals(self.gradient_scratch_len());
+        let scratch = workspace.duals(self.gradient_data_len());
         let mut error = None;
         let custom = |pair: usize| self.custom_gradient(pair, x, &mut error);
         let (snap, total) = self.gradient_pass(x.data.0[0], scratch, Scaling::Rescaled, custom);
@@ -212,7 +214,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         // (Within 1e-100 of a vertex, the gradient is that of the same direction at 1e-100:
         // they differ by about 1e-100, and nothing underflows.)
         let at = self.pulled_out(x);
-        let scratch = workspace.duals(self.gradient_scratch_len());
+        let scratch = workspace.duals(self.gradient_data_len());
         let (mut s, rest) = self.point_data(scratch);
         let (weights, acc) = rest.split_at_mut(self.geometry.pairs.len());
         let xd: [Dual<T, N>; N] = std::array::from_fn(|c| Dual::variable(at[c], c));
@@ -328,4 +330,77 @@ fn normalize_gradients<T: Real, const N: usize>(
         }
     }
     ok
+}
+
+/// The generic path's gradients for [`LANES`] points at once: [`YanSchaefer::gradient_pass`]
+/// with lanes and the normalization of the one-point path; lanes next to the boundary (which
+/// take the form of [`super::gradient_near`]), out of range or with a failing custom `c` are
+/// handed back.
+impl<T: Real, const N: usize> GradientKernel<T, N> for YanSchaefer<T, N> {
+    fn gradient_scratch_len(&self) -> usize {
+        self.gradient_data_len()
+    }
+
+    #[inline(always)]
+    fn gradient_block(
+        &self,
+        x: &[Point<T, N>; LANES],
+        rows: [&mut [T]; LANES],
+        grads: [&mut [T]; LANES],
+        scratch: &mut [Dual<Lanes<T>, N>],
+    ) -> u32 {
+        let nv = self.shape.vertices().len();
+        let mut redo = kernel::unusable_lanes(x, &rows, nv);
+        for (i, g) in grads.iter().enumerate() {
+            if g.len() != nv * N {
+                redo |= 1 << i;
+            }
+        }
+        let custom_without_gradient = matches!(self.c, PairC::Custom(_));
+        if redo == ALL_LANES || scratch.len() != self.gradient_data_len() || custom_without_gradient
+        {
+            return ALL_LANES;
+        }
+        let coords = std::array::from_fn(|c| Lanes(x.map(|p| p[c])));
+        let mut failed = 0u32;
+        let custom = |pair: usize| self.custom_gradient_lanes(pair, x, &mut failed);
+        let (snap, total) = self.gradient_pass(coords, scratch, Scaling::Rescaled, custom);
+        let (s, rest) = self.point_data(scratch);
+        let dmin =
+            s.d.iter()
+                .fold(Lanes::splat(largest_finite::<T>()), |m, d| m.min(d.v));
+        let near = dmin.le(Lanes::splat(tolerance::gradient_near::<T>()));
+        let redo = redo | failed | (snap | near).bits();
+        let usable = !LaneMask::from_bits(redo) & total.v.gt(Lanes::zero()) & total.v.is_finite();
+        let acc = &rest[self.geometry.pairs.len()..];
+        redo | kernel::write_gradient_rows(rows, grads, acc, total, usable)
+    }
+}
+
+impl<T: Real, const N: usize> YanSchaefer<T, N> {
+    /// A user's `c` and `grad c` of the shape's pair `pair` at each lane's point; marks the
+    /// lanes where they are not finite (or `c` not positive) in `failed`. Kept out of line, as
+    /// the value kernel's `custom_c`.
+    #[inline(never)]
+    fn custom_gradient_lanes(
+        &self,
+        pair: usize,
+        x: &[Point<T, N>; LANES],
+        failed: &mut u32,
+    ) -> (Lanes<T>, [Lanes<T>; N]) {
+        let mut c = Lanes::one();
+        let mut g = [Lanes::zero(); N];
+        for (i, p) in x.iter().enumerate() {
+            let mut error = None;
+            let (ci, gi) = self.custom_gradient(pair, p, &mut error);
+            if error.is_some() {
+                *failed |= 1 << i;
+            }
+            c.0[i] = ci;
+            for k in 0..N {
+                g[k].0[i] = gi[k];
+            }
+        }
+        (c, g)
+    }
 }

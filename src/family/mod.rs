@@ -54,10 +54,11 @@ use self::build::{Geometry, Pair};
 use self::planar::{CornerInput, CornerWeight, Planar, PlanarParams, Ring};
 use self::weighting::PairC;
 use crate::coordinates::{
-    check_gradient_query, check_query, evaluate_each, BarycentricCoordinates, Workspace,
+    check_gradient_query, check_query, evaluate_each, gradients_each, BarycentricCoordinates,
+    Workspace,
 };
 use crate::error::{EvalError, ShapeError};
-use crate::kernel::run_blocks;
+use crate::kernel::{run_blocks, run_gradient_blocks};
 use crate::power::Power;
 use crate::shape::{power_of_two_scale, ControlShape};
 use crate::tolerance;
@@ -311,6 +312,22 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
             self.evaluate(x, workspace, out)?;
         }
         Ok(())
+    }
+
+    /// The coordinates and their gradients at many points, equal bit for bit to
+    /// [`evaluate_with_gradients`](Self::evaluate_with_gradients) at each; four at a time in
+    /// the generic path.
+    fn gradient_rows(
+        &self,
+        points: &[Point<T, N>],
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+        gradients: &mut [T],
+    ) -> Result<(), EvalError> {
+        match &self.fast_path {
+            FastPath::Generic => run_gradient_blocks(self, self, points, workspace, out, gradients),
+            _ => gradients_each(self, points, workspace, out, gradients),
+        }
     }
 
     /// The paper's homogeneous weights `w_P` (Eq. 7, 11, 13; with the dimension constant kappa

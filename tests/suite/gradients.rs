@@ -166,3 +166,95 @@ fn boundary_and_missing_weight_gradient_are_errors() {
         assert!((p - q).abs() < 1e-14);
     }
 }
+
+/// Every batch function against one point at a time, bit for bit (values and gradients).
+fn batches_equal_single_points<const N: usize>(c: &YanSchaefer<f64, N>, points: &[Point<f64, N>]) {
+    use gbc::batch::{for_each_gradient_row, gradient_batch, par_gradient_batch};
+    let n = c.vertex_count();
+    let (mut values, mut grads) = (vec![0.0; points.len() * n], vec![0.0; points.len() * n * N]);
+    let mut ws = Workspace::new();
+    for (i, x) in points.iter().enumerate() {
+        let (l, g) = (
+            &mut values[i * n..(i + 1) * n],
+            &mut grads[i * n * N..(i + 1) * n * N],
+        );
+        c.evaluate_with_gradients(x, &mut ws, l, g).unwrap();
+    }
+    let (mut bv, mut bg) = (vec![0.0; values.len()], vec![0.0; grads.len()]);
+    gradient_batch(c, points, &mut bv, &mut bg).unwrap();
+    assert_eq!(bv, values);
+    assert_eq!(bg, grads);
+    let (mut pv, mut pg) = (vec![0.0; values.len()], vec![0.0; grads.len()]);
+    par_gradient_batch(c, points, &mut pv, &mut pg).unwrap();
+    assert_eq!(pv, values);
+    assert_eq!(pg, grads);
+    for_each_gradient_row(c, points.iter().copied(), |i, l, g| {
+        assert_eq!(l, &values[i * n..(i + 1) * n]);
+        assert_eq!(g, &grads[i * n * N..(i + 1) * n * N]);
+    })
+    .unwrap();
+}
+
+#[test]
+fn gradient_batches_equal_single_points_bit_for_bit() {
+    let mut rng = Rng(77);
+    let (v, f) = shapes::icosphere::<f64>(1);
+    let sphere = ControlShape::new(v.clone(), f).unwrap();
+    let mut points3: Vec<Point<f64, 3>> = (0..150).map(|_| rng.point::<3>(1.5)).collect();
+    // Some next to the mesh (the one-point path's form for the boundary).
+    points3.extend((0..21).map(|i| v[i] * (1.0 + 1e-6 * (i as f64 - 10.5))));
+    for (beta, w) in [(1.0, None), (2.0, Some(1.0)), (1.5, Some(2.0))] {
+        batches_equal_single_points(
+            &YanSchaefer::new(sphere.clone(), beta, weighting(w)).unwrap(),
+            &points3,
+        );
+    }
+    let (v4, f4) = shapes::cross_polytope::<f64, 4>();
+    let cross = YanSchaefer::standard(ControlShape::new(v4, f4).unwrap()).unwrap();
+    let points4: Vec<Point<f64, 4>> = (0..101).map(|_| rng.point::<4>(1.3)).collect();
+    batches_equal_single_points(&cross, &points4);
+    let polygon = ControlShape::polygon(star_polygon(9)).unwrap();
+    let points2: Vec<Point<f64, 2>> = (0..99).map(|_| rng.point::<2>(1.3)).collect();
+    for beta in [1.0, 3.0] {
+        batches_equal_single_points(
+            &YanSchaefer::new(polygon.clone(), beta, Weighting::Unit).unwrap(),
+            &points2,
+        );
+    }
+    let custom =
+        Weighting::custom_with_gradient(|_, x: &Point<f64, 3>| (1.0 + x.norm_squared(), 2.0 * x));
+    batches_equal_single_points(&YanSchaefer::new(sphere, 2.0, custom).unwrap(), &points3);
+}
+
+#[test]
+fn binding_jacobians_of_affine_motions_are_their_matrices() {
+    use gbc::Binding;
+    use nalgebra::SMatrix;
+    let (v, f) = shapes::icosphere::<f64>(1);
+    let c = YanSchaefer::new(
+        ControlShape::new(v.clone(), f).unwrap(),
+        2.0,
+        Weighting::Unit,
+    )
+    .unwrap();
+    let mut rng = Rng(5);
+    let points: Vec<Point<f64, 3>> = (0..40).map(|_| rng.point::<3>(0.8)).collect();
+    let binding = Binding::with_gradients(&c, &points).unwrap();
+    assert!(binding.has_gradients());
+    let a = SMatrix::<f64, 3, 3>::new(1.2, 0.3, -0.1, 0.0, 0.9, 0.4, 0.2, -0.3, 1.1);
+    let t = Point::from([0.5, -1.0, 2.0]);
+    let moved: Vec<Point<f64, 3>> = v.iter().map(|p| a * p + t).collect();
+    let jacobians = binding.jacobians(&moved).unwrap();
+    let parallel = {
+        let mut out = vec![SMatrix::zeros(); points.len()];
+        binding.par_jacobians_into(&moved, &mut out).unwrap();
+        out
+    };
+    assert_eq!(jacobians, parallel);
+    for j in &jacobians {
+        assert!((j - a).norm() < 1e-13, "{j} vs {a}");
+    }
+    // Without gradients: a typed error.
+    let plain = Binding::new(&c, &points).unwrap();
+    assert_eq!(plain.jacobians(&moved).unwrap_err(), EvalError::NoGradients);
+}
