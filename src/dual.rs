@@ -84,8 +84,11 @@ impl<V: Num, const N: usize> Div for Dual<V, N> {
     type Output = Self;
     #[inline(always)]
     fn div(self, o: Self) -> Self {
+        // The value as V divides; the gradient with one more division, shared by the N
+        // components.
         let v = self.v / o.v;
-        Self::new(v, std::array::from_fn(|k| (self.g[k] - v * o.g[k]) / o.v))
+        let inv = V::one() / o.v;
+        Self::new(v, std::array::from_fn(|k| (self.g[k] - v * o.g[k]) * inv))
     }
 }
 
@@ -104,8 +107,8 @@ impl<V: Num, const N: usize> Num for Dual<V, N> {
     fn sqrt(self) -> Self {
         let s = self.v.sqrt();
         let zero = s.eq(V::zero());
-        let twice = s + s;
-        Self::new(s, self.map_g(|g| V::select(zero, V::zero(), g / twice)))
+        let half_inv = V::select(zero, V::zero(), V::one() / (s + s));
+        Self::new(s, self.map_g(|g| g * half_inv))
     }
 
     #[inline(always)]
@@ -144,7 +147,8 @@ impl<V: Num, const N: usize> Num for Dual<V, N> {
 
     #[inline(always)]
     fn ln(self) -> Self {
-        Self::new(self.v.ln(), self.map_g(|g| g / self.v))
+        let inv = V::one() / self.v;
+        Self::new(self.v.ln(), self.map_g(|g| g * inv))
     }
 
     #[inline(always)]

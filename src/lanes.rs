@@ -87,6 +87,10 @@ impl Mask for LaneMask {
     fn splat(value: bool) -> Self {
         Self::new([value; LANES])
     }
+    #[inline(always)]
+    fn any(self) -> bool {
+        self.bits() != 0
+    }
 }
 
 impl<T: Real> Lanes<T> {

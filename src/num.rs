@@ -21,12 +21,18 @@ pub(crate) trait Mask:
 {
     /// The same answer for every point.
     fn splat(value: bool) -> Self;
+    /// Whether any point's answer is `true`.
+    fn any(self) -> bool;
 }
 
 impl Mask for bool {
     #[inline(always)]
     fn splat(value: bool) -> Self {
         value
+    }
+    #[inline(always)]
+    fn any(self) -> bool {
+        self
     }
 }
 

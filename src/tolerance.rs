@@ -26,14 +26,20 @@ pub(crate) fn on_facet<T: Real>() -> T {
     T::default_epsilon() * T::default_epsilon()
 }
 
-/// `1e-2` (a value of `d`, in units of the shape's size): a point whose smallest `d` is below
-/// this gets its gradients by the form that stays accurate next to the boundary
-/// (`family::gradient_near`). Farther away the centred form loses at most about `eps / d` of
-/// relative accuracy (`1e-14` here).
+/// `1e-3` (a value of `d`, in units of the shape's size): a point with three or more facets
+/// whose `d` is below this (next to a vertex in 3D and up, or a ridge with three or more
+/// facets) gets its gradients by the form that stays accurate next to the boundary
+/// (`family::gradient_near`). There several pairs dominate with log-gradients of about `1 / r`
+/// at distance `r`, and the centred form loses about `0.02 eps / r` (measured: `5e-15` at
+/// `1e-3`, `5e-13` at `1e-5`); next to one or two facets one pair dominates and the centred
+/// form keeps its accuracy at any distance.
 #[inline]
 pub(crate) fn gradient_near<T: Real>() -> T {
-    cast::<T>(1e-2)
+    cast::<T>(1e-3)
 }
+
+/// How many facets must be near (see [`gradient_near`]) for the boundary's form.
+pub(crate) const GRADIENT_NEAR_FACETS: usize = 3;
 
 /// `1e-100` (in units of the shape's size): the gradient at a point closer than this to a
 /// vertex is evaluated at the point in the same direction at this distance. Near a vertex the

@@ -59,11 +59,13 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             PairC::Distance(power) => {
                 let r = s.centre[p.ridge];
                 let alpha = V::splat(power.value());
-                (power.apply(r.v / c_ref), r.g.map(|g| alpha * g / r.v))
+                let scale = alpha / r.v;
+                (power.apply(r.v / c_ref), r.g.map(|g| scale * g))
             }
             PairC::Custom(_) | PairC::CustomWithGradient(_) => {
                 let (c, grad) = custom(p.source);
-                (c, grad.map(|g| g / c))
+                let inv = V::one() / c;
+                (c, grad.map(|g| g * inv))
             }
         }
     }
@@ -117,8 +119,9 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
                     (l - lmax).exp()
                 }
             };
+            let (i1, i2) = (V::one() / d1.v, V::one() / d2.v);
             let g: [V; N] =
-                std::array::from_fn(|k| log_c[k] - beta * (d1.g[k] / d1.v + d2.g[k] / d2.v));
+                std::array::from_fn(|k| log_c[k] - beta * (d1.g[k] * i1 + d2.g[k] * i2));
             let term = omega.scale(p.volume_weight);
             total = total + term;
             for (m, gk) in mean.iter_mut().zip(g) {
@@ -133,6 +136,21 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             w.g = std::array::from_fn(|k| w.v * (w.g[k] - mean[k]));
         }
         total
+    }
+
+    /// The points that need the boundary's form of the gradients: at least
+    /// [`tolerance::GRADIENT_NEAR_FACETS`] facets with `d` below [`tolerance::gradient_near`].
+    #[inline(always)]
+    pub(super) fn needs_near_form<V: Num<Scalar = T>>(
+        &self,
+        s: &PointData<'_, Dual<V, N>, N>,
+    ) -> V::Mask {
+        let near = V::splat(tolerance::gradient_near::<T>());
+        let count = s.d.iter().fold(V::zero(), |c, d| {
+            c + V::select(d.v.le(near), V::one(), V::zero())
+        });
+        let at_least = nalgebra::convert::<f64, T>(tolerance::GRADIENT_NEAR_FACETS as f64);
+        count.ge(V::splat(at_least))
     }
 
     /// The largest log-weight `log c - beta (log d1 + log d2)` over the pairs (the log-domain
@@ -175,8 +193,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         }
         let pairs = self.geometry.pairs.len();
         let (s, rest) = self.point_data(scratch);
-        let dmin = s.d.iter().fold(largest_finite::<T>(), |m, d| m.min(d.v));
-        if snap || dmin <= tolerance::gradient_near::<T>() {
+        if snap || self.needs_near_form(&s) {
             return self.gradients_near_point(x, workspace, out, gradients);
         }
         let acc = &rest[pairs..];

@@ -306,6 +306,12 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
         gradients: &mut [T],
     ) -> Result<(), EvalError> {
         check_gradient_query(x, out, gradients, self.vertex_count())?;
+        if let FastPath::Ring(ring) = &self.fast_path {
+            let scratch = workspace.duals(ring.gradient_scratch_len());
+            if ring.evaluate_gradients(x[0], x[1], scratch, out, gradients) {
+                return Ok(());
+            }
+        }
         self.gradients_generic(x, workspace, out, gradients)?;
         if !matches!(self.fast_path, FastPath::Generic) {
             // The values as the fast path gives them.
@@ -326,7 +332,10 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
     ) -> Result<(), EvalError> {
         match &self.fast_path {
             FastPath::Generic => run_gradient_blocks(self, self, points, workspace, out, gradients),
-            _ => gradients_each(self, points, workspace, out, gradients),
+            FastPath::Ring(ring) => {
+                run_gradient_blocks(self, ring, points, workspace, out, gradients)
+            }
+            FastPath::Planar(_) => gradients_each(self, points, workspace, out, gradients),
         }
     }
 

@@ -5,6 +5,7 @@
 //! [`formulas`](super::formulas) and add `W` with [`sum_in_fours`], so they agree bit for bit.
 
 mod block;
+mod gradient;
 
 use super::formulas::{
     corner, offset, segment, CornerData, CornerWeight, Offset, SegmentTerms, WithCornerWeight,
@@ -12,7 +13,7 @@ use super::formulas::{
 use super::{Offsets, PlanarParams, Segment};
 use crate::kernel;
 use crate::located::Location;
-use crate::num::Num;
+use crate::num::{Mask, Num};
 use crate::tolerance::RING_BLOCK_F32_VERTICES;
 use crate::{Point, Real};
 
@@ -299,7 +300,7 @@ impl<T: Real> WithCornerWeight<T> for OnePoint<'_, T> {
             r: &r[2..n + 2],
         };
         let tau = ring.params.on_facet;
-        if v.segments(s, t, tau, [&mut *inv_d, &mut *area2]) {
+        if v.segments(s, t, tau, [&mut *inv_d, &mut *area2]).any() {
             let k = (0..n)
                 .find(|&k| v.segment(k, s.at(k), t.at(k)).on(tau))
                 .unwrap_or(0);
@@ -311,10 +312,10 @@ impl<T: Real> WithCornerWeight<T> for OnePoint<'_, T> {
             y: &dy[..n],
             r: &r[1..=n],
         };
-        v.corners(
-            weight,
+        v.corner_weights(weight, a.r, inv_d, weights);
+        v.corner_terms(
             a,
-            (inv_d, area2),
+            area2,
             [&mut *to_prev, &mut *to_next, &mut *to_self],
             weights,
         );
@@ -322,7 +323,8 @@ impl<T: Real> WithCornerWeight<T> for OnePoint<'_, T> {
         if !total.is_finite() || total <= ring.params.tiny {
             return None;
         }
-        assemble(out, [to_prev, to_next, to_self], T::one() / total);
+        let inv = T::one() / total;
+        vertex_sums([to_prev, to_next, to_self], |v, s| out[v] = s * inv);
         out.iter()
             .fold(true, |ok, o| ok & o.is_finite())
             .then_some(Location::Off)
@@ -333,7 +335,7 @@ impl<T: Real> View<'_, T> {
     /// `X - P_k` and `|X - P_k|` for every vertex into `[dx, dy, r]`, shifted by one (index
     /// `k + 1` holds vertex `k`) and wrapped around at both ends.
     #[inline(always)]
-    fn offsets(&self, xs: T, ys: T, [dx, dy, r]: [&mut [T]; 3]) {
+    fn offsets<V: Num<Scalar = T>>(&self, xs: V, ys: V, [dx, dy, r]: [&mut [V]; 3]) {
         let n = self.len();
         {
             let (d_x, d_y, rr) = (&mut dx[1..=n], &mut dy[1..=n], &mut r[1..=n]);
@@ -349,23 +351,23 @@ impl<T: Real> View<'_, T> {
     }
 
     /// `1 / d` and `A2` of every segment `k` (from `s[k]` to `t[k]`) into `[inv_d, area2]`,
-    /// shifted by one (index `k + 1` holds segment `k`, index 0 segment `n - 1`); whether the
+    /// shifted by one (index `k + 1` holds segment `k`, index 0 segment `n - 1`); where the
     /// point is on a segment.
     #[inline(always)]
-    fn segments(
+    fn segments<V: Num<Scalar = T>>(
         &self,
-        s: Offsets<'_, T>,
-        t: Offsets<'_, T>,
+        s: Offsets<'_, V>,
+        t: Offsets<'_, V>,
         tau: T,
-        [inv_d, area2]: [&mut [T]; 2],
-    ) -> bool {
+        [inv_d, area2]: [&mut [V]; 2],
+    ) -> V::Mask {
         let n = self.len();
-        let mut on_any = false;
+        let mut on_any = V::Mask::splat(false);
         {
             let (inv_d1, area1) = (&mut inv_d[1..=n], &mut area2[1..=n]);
             for k in 0..n {
                 let terms = self.segment(k, s.at(k), t.at(k));
-                on_any |= terms.on(tau);
+                on_any = on_any | terms.on(tau);
                 inv_d1[k] = terms.inv_d();
                 area1[k] = terms.a2;
             }
@@ -375,36 +377,47 @@ impl<T: Real> View<'_, T> {
         on_any
     }
 
-    /// Every corner `k`'s contributions to its three vertices into `[to_prev, to_next,
-    /// to_self]` and its term of `W` into `to_w`, from `a = (X - P_{k-1}, |X - P_k|)` and the
-    /// shifted segment arrays `(inv_d, area2)`.
+    /// Every corner `k`'s weight `omega_k` into `w`, from `|X - P_k|` (`r`) and the shifted
+    /// `1 / d` (`inv_d`), in a simple loop that vectorizes.
     #[inline(always)]
-    fn corners(
+    fn corner_weights<V: Num<Scalar = T>>(
         &self,
         weight: CornerWeight<T>,
-        a: Offsets<'_, T>,
-        (inv_d, area2): (&[T], &[T]),
-        [to_prev, to_next, to_self]: [&mut [T]; 3],
-        to_w: &mut [T],
+        r: &[V],
+        inv_d: &[V],
+        w: &mut [V],
     ) {
         let n = self.len();
-        let (d_prev, d_next) = (&inv_d[..n], &inv_d[1..=n]);
+        let (d_prev, d_next, r, w) = (&inv_d[..n], &inv_d[1..=n], &r[..n], &mut w[..n]);
+        for k in 0..n {
+            w[k] = weight.apply(d_prev[k], d_next[k], r[k]);
+        }
+    }
+
+    /// Every corner `k`'s contributions to its three vertices into `[to_prev, to_next,
+    /// to_self]`, from its weight in `w` (replaced by its term of `W`), `X - P_{k-1}` (`a`)
+    /// and the shifted `A2` (`area2`).
+    #[inline(always)]
+    fn corner_terms<V: Num<Scalar = T>>(
+        &self,
+        a: Offsets<'_, V>,
+        area2: &[V],
+        [to_prev, to_next, to_self]: [&mut [V]; 3],
+        w: &mut [V],
+    ) {
+        let n = self.len();
         let (a_prev, a_next) = (&area2[..n], &area2[1..=n]);
         let (to_prev, to_next, to_self, w) = (
             &mut to_prev[..n],
             &mut to_next[..n],
             &mut to_self[..n],
-            &mut to_w[..n],
+            &mut w[..n],
         );
-        // The corner weights omega_k, in simple loops that vectorize.
-        for k in 0..n {
-            w[k] = weight.apply(d_prev[k], d_next[k], a.r[k]);
-        }
         for k in 0..n {
             let da = Offset {
                 x: a.x[k],
                 y: a.y[k],
-                r: T::zero(),
+                r: V::zero(),
             };
             let c = corner(&self.corner(k), w[k], a_prev[k], a_next[k], da);
             (to_prev[k], to_next[k], to_self[k]) = (c.to_a, c.to_b, c.to_r);
@@ -413,21 +426,20 @@ impl<T: Real> View<'_, T> {
     }
 }
 
-/// `out[v] = (to_prev[v + 1] + to_next[v - 1] + to_self[v]) * inv`, cyclically: vertex `v`
-/// collects corner `v + 1`'s `V^a`, corner `v - 1`'s `V^b` and its own corner's `V^r`.
+/// `sink(v, to_prev[v + 1] + to_next[v - 1] + to_self[v])` for every vertex `v`, cyclically:
+/// vertex `v` collects corner `v + 1`'s `V^a`, corner `v - 1`'s `V^b` and its own corner's
+/// `V^r` (in a loop over exact-length views that vectorizes).
 #[inline(always)]
-fn assemble<T: Real>(out: &mut [T], [to_prev, to_next, to_self]: [&mut [T]; 3], inv: T) {
-    let n = out.len();
-    out[0] = (to_prev[1] + to_next[n - 1] + to_self[0]) * inv;
-    out[n - 1] = (to_prev[0] + to_next[n - 2] + to_self[n - 1]) * inv;
+pub(super) fn vertex_sums<V: Num>(
+    [to_prev, to_next, to_self]: [&[V]; 3],
+    mut sink: impl FnMut(usize, V),
+) {
+    let n = to_self.len();
+    sink(0, to_prev[1] + to_next[n - 1] + to_self[0]);
     let m = n - 2;
-    let (o, p, q, t) = (
-        &mut out[1..=m],
-        &to_prev[2..m + 2],
-        &to_next[..m],
-        &to_self[1..=m],
-    );
+    let (p, q, t) = (&to_prev[2..m + 2], &to_next[..m], &to_self[1..=m]);
     for v in 0..m {
-        o[v] = (p[v] + q[v] + t[v]) * inv;
+        sink(v + 1, p[v] + q[v] + t[v]);
     }
+    sink(n - 1, to_prev[0] + to_next[n - 2] + to_self[n - 1]);
 }
