@@ -54,8 +54,7 @@ use self::build::{Geometry, Pair};
 use self::planar::{CornerInput, CornerWeight, Planar, PlanarParams, Ring};
 use self::weighting::PairC;
 use crate::coordinates::{
-    check_gradient_query, check_query, evaluate_each, gradients_each, BarycentricCoordinates,
-    Workspace,
+    check_gradient_query, check_query, evaluate_each, BarycentricCoordinates, Workspace,
 };
 use crate::error::{EvalError, ShapeError};
 use crate::kernel::{run_blocks, run_gradient_blocks};
@@ -306,11 +305,19 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
         gradients: &mut [T],
     ) -> Result<(), EvalError> {
         check_gradient_query(x, out, gradients, self.vertex_count())?;
-        if let FastPath::Ring(ring) = &self.fast_path {
-            let scratch = workspace.duals(ring.gradient_scratch_len());
-            if ring.evaluate_gradients(x[0], x[1], scratch, out, gradients) {
-                return Ok(());
+        let done = match &self.fast_path {
+            FastPath::Ring(ring) => {
+                let scratch = workspace.duals(ring.gradient_scratch_len());
+                ring.evaluate_gradients(x[0], x[1], scratch, out, gradients)
             }
+            FastPath::Planar(planar) => {
+                let scratch = workspace.duals(planar.gradient_scratch_len());
+                planar.evaluate_gradients(x[0], x[1], scratch, out, gradients)
+            }
+            FastPath::Generic => false,
+        };
+        if done {
+            return Ok(());
         }
         self.gradients_generic(x, workspace, out, gradients)?;
         if !matches!(self.fast_path, FastPath::Generic) {
@@ -335,7 +342,9 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
             FastPath::Ring(ring) => {
                 run_gradient_blocks(self, ring, points, workspace, out, gradients)
             }
-            FastPath::Planar(_) => gradients_each(self, points, workspace, out, gradients),
+            FastPath::Planar(planar) => {
+                run_gradient_blocks(self, planar, points, workspace, out, gradients)
+            }
         }
     }
 

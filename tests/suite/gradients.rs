@@ -258,3 +258,41 @@ fn binding_jacobians_of_affine_motions_are_their_matrices() {
     let plain = Binding::new(&c, &points).unwrap();
     assert_eq!(plain.jacobians(&moved).unwrap_err(), EvalError::NoGradients);
 }
+
+#[test]
+fn two_dimensional_shapes_of_every_topology() {
+    // Polylines, skeletons (branching vertices), graphs: the planar path's gradients (and
+    // its batches) against central differences and the identities.
+    let mut rng = Rng(31);
+    let (sv, se, _) = skeleton();
+    let (gv, ge) = graph();
+    let shapes = [
+        ControlShape::polyline(star_polygon(12)).unwrap(),
+        ControlShape::new(sv, se).unwrap(),
+        ControlShape::new(gv, ge).unwrap(),
+    ];
+    for shape in shapes {
+        for (beta, w) in [(1.0, None), (2.0, Some(1.0)), (2.0, Some(2.0))] {
+            let c = YanSchaefer::new(shape.clone(), beta, weighting(w)).unwrap();
+            let points: Vec<Point<f64, 2>> = (0..60).map(|_| rng.point::<2>(2.0)).collect();
+            batches_equal_single_points(&c, &points);
+            for x in &points {
+                check_point(&c, *x, None);
+                let (_, g) = with_gradients(&c, x).unwrap();
+                let scale = g.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                // Central differences as an independent check of the fast path's gradients.
+                let h = 1e-6;
+                for k in 0..2 {
+                    let (mut xp, mut xm) = (*x, *x);
+                    xp[k] += h;
+                    xm[k] -= h;
+                    let (a, b) = (c.coordinates(&xp).unwrap(), c.coordinates(&xm).unwrap());
+                    for i in 0..c.vertex_count() {
+                        let fd = (a[i] - b[i]) / (2.0 * h);
+                        assert!((fd - g[i * 2 + k]).abs() < 1e-6 * scale, "{x:?} {i} {k}");
+                    }
+                }
+            }
+        }
+    }
+}

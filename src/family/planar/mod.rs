@@ -12,6 +12,7 @@
 
 mod block;
 pub(crate) mod formulas;
+mod gradient;
 mod ring;
 
 pub(crate) use formulas::CornerWeight;
@@ -120,7 +121,7 @@ impl<V: Copy> Offsets<'_, V> {
 /// A corner `(a, r, b)` with segments `f1 = (a, r)` and `f2 = (r, b)` (indices into the
 /// segments) and its data.
 #[derive(Clone, Debug)]
-struct Corner<T> {
+pub(crate) struct Corner<T> {
     a: usize,
     r: usize,
     b: usize,
@@ -196,6 +197,59 @@ impl<T: Real> Planar<T> {
     }
 }
 
+/// The weight of each corner in [`Planar::sweep_corners`]: from the segments (the value
+/// path) or given (the gradient path's centred duals).
+pub(crate) trait CornerWeights<T, V> {
+    /// The weight of corner `k`.
+    fn weight(&self, k: usize, c: &Corner<T>) -> V;
+}
+
+/// `omega = (1 / (d1 d2))^beta r^alpha` from the segments' `1 / d` and the distances.
+struct FromSegments<'a, T, V> {
+    weight: CornerWeight<T>,
+    inv_d: &'a [V],
+    r: &'a [V],
+}
+
+impl<T: Real, V: Num<Scalar = T>> CornerWeights<T, V> for FromSegments<'_, T, V> {
+    #[inline(always)]
+    fn weight(&self, _: usize, c: &Corner<T>) -> V {
+        self.weight
+            .apply(self.inv_d[c.f1], self.inv_d[c.f2], self.r[c.r])
+    }
+}
+
+impl<T, V: Copy> CornerWeights<T, V> for &[V] {
+    #[inline(always)]
+    fn weight(&self, k: usize, _: &Corner<T>) -> V {
+        self[k]
+    }
+}
+
+impl<T: Real> Planar<T> {
+    /// Every corner's terms into `acc` (zeroed first), with the weights `weights`; returns `W`.
+    #[inline(always)]
+    pub(crate) fn sweep_corners<V: Num<Scalar = T>>(
+        &self,
+        at: Offsets<'_, V>,
+        area2: &[V],
+        acc: &mut [V],
+        weights: impl CornerWeights<T, V>,
+    ) -> V {
+        acc.iter_mut().for_each(|a| *a = V::zero());
+        let mut total = V::zero();
+        for (k, c) in self.corners.iter().enumerate() {
+            let w = weights.weight(k, c);
+            let terms = corner(&c.data, w, area2[c.f1], area2[c.f2], at.at(c.a));
+            acc[c.a] = acc[c.a] + terms.to_a;
+            acc[c.b] = acc[c.b] + terms.to_b;
+            acc[c.r] = acc[c.r] + terms.to_r;
+            total = total + terms.to_w;
+        }
+        total
+    }
+}
+
 /// The sweep over the corners of [`Planar`] (one point or a block) with its weight known at
 /// compile time: each corner's terms into `acc` (zeroed first); returns `W`.
 struct Corners<'a, T, V> {
@@ -211,24 +265,13 @@ impl<T: Real, V: Num<Scalar = T>> WithCornerWeight<T> for Corners<'_, T, V> {
 
     #[inline(always)]
     fn run(self, weight: CornerWeight<T>) -> V {
-        let Corners {
-            planar,
-            at,
-            inv_d,
-            area2,
-            acc,
-        } = self;
-        acc.iter_mut().for_each(|a| *a = V::zero());
-        let mut total = V::zero();
-        for c in &planar.corners {
-            let w = weight.apply(inv_d[c.f1], inv_d[c.f2], at.r[c.r]);
-            let terms = corner(&c.data, w, area2[c.f1], area2[c.f2], at.at(c.a));
-            acc[c.a] = acc[c.a] + terms.to_a;
-            acc[c.b] = acc[c.b] + terms.to_b;
-            acc[c.r] = acc[c.r] + terms.to_r;
-            total = total + terms.to_w;
-        }
-        total
+        let weights = FromSegments {
+            weight,
+            inv_d: self.inv_d,
+            r: self.at.r,
+        };
+        self.planar
+            .sweep_corners(self.at, self.area2, self.acc, weights)
     }
 }
 
