@@ -7,7 +7,7 @@ use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
 use crate::lanes::{self, BlockKernel, Lanes, LANES};
 use crate::shape::power_of_two_scale;
-use crate::{Point, Real};
+use crate::{cast, Point, Real};
 
 /// Mean value coordinates for a closed polygon, convex or not, on the whole plane
 /// (Hormann & Floater 2006):
@@ -22,15 +22,29 @@ use crate::{Point, Real};
 /// `(r_i r_{i+1} - D_i) / A_i` otherwise (`A_i`, `D_i`: cross and dot products of `P_i - X` and
 /// `P_{i+1} - X`); both are exact, and each is used where it does not cancel, so the coordinates
 /// stay accurate next to the edges. On an edge the edge's barycentric coordinates are returned,
-/// at a vertex the unit coordinate. For a simple polygon the weights' sum never vanishes; for a
-/// self-intersecting one it can, and such points give [`EvalError::Undefined`].
+/// at a vertex the unit coordinate.
+///
+/// Far from the polygon (beyond 16 times its size) the weights fall like the inverse square
+/// of the distance but their sum `W` like its cube, so `W = sum_i w_i` cancels; there the
+/// coordinates are computed from distances scaled by a power of two (nothing overflows) and
+/// `W` from the identity of linear precision, `sum_i w_i (P_i - c) = W (X - c)`, whichever of the
+/// two sums cancels less. They stay accurate at any distance whose coordinates are
+/// representable. For a simple polygon the weights' sum never vanishes; for a self-intersecting
+/// one it can, and such points give [`EvalError::Undefined`].
 #[derive(Clone, Debug)]
 pub struct MeanValue2d<T: Real> {
     vertices: Vec<Point<T, 2>>,
     /// `(P_{i+1} - P_i) / L`, precomputed so no cross product cancels far away.
     edges: Vec<Point<T, 2>>,
+    /// `(P_i - c) / L`, with `c` the centroid of the vertices: for `W` far away.
+    offsets: Vec<Point<T, 2>>,
     inv_scale: T,
 }
+
+/// From this smallest distance to a vertex on (in units of the polygon's size, a power of two
+/// within a factor 2 of its largest coordinate spread), the sum of the weights is computed by
+/// [`MeanValue2d::far`]: up to here it loses at most about 5 bits to cancellation.
+const FAR: f64 = 16.0;
 
 impl<T: Real> MeanValue2d<T> {
     /// Mean value coordinates of the closed polygon through `vertices` in order. Fails for
@@ -45,9 +59,12 @@ impl<T: Real> MeanValue2d<T> {
         let edges = (0..n)
             .map(|i| (vertices[(i + 1) % n] - vertices[i]) / scale)
             .collect();
+        let centre = vertices.iter().map(|v| v / scale).sum::<Point<T, 2>>() / cast::<T>(n as f64);
+        let offsets = vertices.iter().map(|v| v / scale - centre).collect();
         Ok(Self {
             vertices,
             edges,
+            offsets,
             inv_scale: T::one() / scale,
         })
     }
@@ -106,6 +123,97 @@ impl<T: Real> MeanValue2d<T> {
         }
         Ok(Some((total, rmin)))
     }
+
+    /// The coordinates at `x` away from the boundary (which [`Self::compute`] has ruled out), for
+    /// points far away or where the plain sum of the weights failed: the same half-angle
+    /// tangents from the differences `X - P_i` divided by a power of two `s` near their size (so
+    /// no square overflows or underflows), and `W` from the better-conditioned of
+    /// `sum_i w_i` and `sum_i w_i (P_i - c).u / |X - c|` (`u` the direction of `X - c`; the identity
+    /// `sum_i w_i (P_i - X) = 0` of linear precision), which does not cancel far away.
+    ///
+    /// In these units `A_i` (a cross product) carries a factor `L / s` that the tangents of the
+    /// usual case (`D_i >= 0`) leave out: every weight carries the same factor, and the second
+    /// sum has it once more, written out as `ratio`.
+    fn far(
+        &self,
+        x: &Point<T, 2>,
+        diffs: &mut [Point<T, 2>],
+        radii: &mut [T],
+        tans: &mut [T],
+        out: &mut [T],
+    ) -> Result<(), EvalError> {
+        let n = self.vertices.len();
+        let mut largest = T::zero();
+        for (d, v) in diffs.iter_mut().zip(&self.vertices) {
+            *d = x - v;
+            largest = largest.max(d[0].abs()).max(d[1].abs());
+        }
+        if !largest.is_finite() || largest == T::zero() {
+            return Err(EvalError::OutOfRange);
+        }
+        let s = power_of_two_near(largest);
+        let inv_s = T::one() / s;
+        // L / s, with L = 1 / inv_scale: both powers of two, so exact unless out of range.
+        let ratio = inv_s / self.inv_scale;
+        for (d, r) in diffs.iter_mut().zip(radii.iter_mut()) {
+            *d *= inv_s;
+            *r = d.norm();
+        }
+        for i in 0..n {
+            let j = (i + 1) % n;
+            let a = cross2(&self.edges[i], &diffs[i]);
+            let d = diffs[i].dot(&diffs[j]);
+            let rr = radii[i] * radii[j];
+            tans[i] = if d >= T::zero() {
+                a / (rr + d)
+            } else {
+                (rr - d) / (a * ratio * ratio)
+            };
+        }
+        let (mut plain, mut plain_abs) = (T::zero(), T::zero());
+        for i in 0..n {
+            let w = (tans[(i + n - 1) % n] + tans[i]) / radii[i];
+            out[i] = w;
+            plain += w;
+            plain_abs += w.abs();
+        }
+        // X - c in the same units, from the first vertex: (X - P_0) / s + (P_0 - c) / s.
+        let e = diffs[0] + self.offsets[0] * ratio;
+        let distance = e.norm();
+        let total = if distance > T::zero() && distance.is_finite() {
+            let u = e / distance;
+            let (mut moment, mut moment_abs) = (T::zero(), T::zero());
+            for (w, o) in out.iter().zip(&self.offsets) {
+                let t = *w * o.dot(&u);
+                moment += t;
+                moment_abs += t.abs();
+            }
+            // The sum whose terms cancel less (condition number sum |t| / |sum t|).
+            if moment_abs * plain.abs() < plain_abs * moment.abs() {
+                moment * ratio / distance
+            } else {
+                plain
+            }
+        } else {
+            plain
+        };
+        normalize(out, total)
+    }
+}
+
+/// A power of two within a factor 2 of `v` (finite, positive).
+pub(super) fn power_of_two_near<T: Real>(v: T) -> T {
+    let two = cast::<T>(2.0);
+    let exponent: f64 = v.log2().floor().to_subset().unwrap_or(0.0);
+    let p = two.powi(exponent as i32);
+    // log2 may round across a power of two; one step fixes it.
+    if p > v {
+        p / two
+    } else if p * two <= v {
+        p * two
+    } else {
+        p
+    }
 }
 
 impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
@@ -126,7 +234,10 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
         let (radii, tans) = scalars.split_at_mut(n);
         match self.compute(x, diffs, radii, tans, out) {
             Err(_) => Ok(()),
-            Ok(Some((total, _))) => normalize(out, total),
+            Ok(Some((total, rmin))) if rmin <= cast::<T>(FAR) => {
+                normalize(out, total).or_else(|_| self.far(x, diffs, radii, tans, out))
+            }
+            Ok(Some(_)) => self.far(x, diffs, radii, tans, out),
             Ok(None) => Err(EvalError::Undefined),
         }
     }
@@ -162,8 +273,8 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
 }
 
 /// [`MeanValue2d::compute`] and the normalization for [`LANES`] points at once, with the same
-/// operations in the same order in every lane; lanes at a vertex, on an edge, at a pole or not
-/// finite are handed back.
+/// operations in the same order in every lane; lanes at a vertex, on an edge, at a pole, not
+/// finite or far away (for [`MeanValue2d::far`]) are handed back.
 impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
     fn block_scratch_len(&self) -> usize {
         4 * self.vertices.len()
@@ -190,6 +301,7 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
             Err(all) => return all,
         };
         let eps2 = Lanes::splat(T::default_epsilon() * T::default_epsilon());
+        let far = cast::<T>(FAR);
         let mut on_edge = [false; LANES];
         let at = Offsets {
             dx,
@@ -216,6 +328,7 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
             redo & (1 << i) == 0
                 && !at_vertex[i]
                 && !on_edge[i]
+                && rmin.0[i] <= far
                 && total != T::zero()
                 && total.is_finite()
         });

@@ -1,5 +1,6 @@
 //! Mean value coordinates for closed triangle meshes (Ju, Schaefer & Warren 2005).
 
+use super::mvc2d::power_of_two_near;
 use super::{normalize, rescale};
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
@@ -8,39 +9,188 @@ use crate::{cast, Point, Real};
 use std::collections::HashMap;
 
 /// Mean value coordinates for a closed, consistently oriented triangle mesh (Ju, Schaefer &
-/// Warren 2005). Per triangle, with `a_k = P_k - X`, the integral of the unit normal over the
-/// triangle's projection on the unit sphere around `X` is `m = 1/2 sum_k theta_k n_k`
-/// (`theta_k` the angle the edge opposite `k` subtends, `n_k` the unit normal of the plane
-/// through `X` and that edge); writing `m = sum_k lambda_k a_k / |a_k|` gives the weights
+/// Warren 2005): the weights are `w_k = sum over triangles T at P_k of t_k(T)`, where, with
+/// `m_T` the integral of the unit normal over the triangle's projection on the unit sphere
+/// around `X`, `m_T = sum_k t_k (P_k - X)`.
+///
+/// The crate evaluates `t_k` from an equivalent integral over the triangle itself,
 ///
 /// ```text
-/// w_k += lambda_k / |a_k| = ((a_{k+1} x a_{k+2}) . m) / det(a_0, a_1, a_2)
+/// t_k = h ∫_T b_k(P) / |P - X|^4 dA
 /// ```
 ///
-/// The cross products are taken against the exact edge vectors
-/// (`a_{k+1} x a_{k+2} = a_{k+1} x (P_{k+2} - P_{k+1})`), the angles with `atan2`, and the
-/// determinant from the triangle's normal, so nothing cancels far from the mesh (unlike the
-/// `sqrt(1 - c^2)` of the paper's pseudocode). As in the paper's robust treatment, a point on a
-/// triangle gets that triangle's barycentric coordinates, a point at a vertex the unit
-/// coordinate, and a triangle in whose plane the point lies (outside it) contributes nothing.
-/// Open meshes are rejected: the coordinates lose linear precision without a closed cage.
+/// (`h` the signed height of the triangle's plane over `X`, `b_k` the barycentric coordinates
+/// on the triangle), whose integrand is positive, so that nothing cancels where the usual
+/// formula (`m_T = 1/2 sum_k theta_k n_k`, then `t_k = (a_{k+1} x a_{k+2}).m_T / det(a)`) loses
+/// digits: far from the triangle (like the square of the distance) and near its plane outside
+/// it (like the inverse square of the height). Near the triangle (within 5 times its radius)
+/// the integral is taken in closed form (edge integrals, with `h^2` divided out analytically);
+/// farther away by Gauss–Legendre product rules on the collapsed triangle, whose order falls
+/// with the distance (64 points down to Radon's 7), each accurate to a few units in the last
+/// place there. Far from the whole mesh (beyond 2^20 times its size) the differences `P - X`
+/// are divided by a power of two near their size, so nothing overflows, and the sum of the
+/// weights `W` (which cancels there: the weights fall like the cube of the distance, `W` like
+/// its fourth power) is taken from the identity of linear precision
+/// `sum_k w_k (P_k - c) = W (X - c)` whenever that cancels less.
+///
+/// A point on a triangle (within rounding: eight units in the last place of the triangle's size
+/// from it, edges and vertices included) gets that triangle's barycentric coordinates of its
+/// foot, a point at a vertex the unit coordinate. Open meshes are rejected: the coordinates
+/// lose linear precision without a closed cage.
 #[derive(Clone, Debug)]
 pub struct MeanValue3d<T: Real> {
     shape: ControlShape<T, 3>,
     triangles: Vec<Triangle<T>>,
+    /// `(P_i - c) / L`, with `c` the centroid of the vertices: for `W` far away.
+    offsets: Vec<Point<T, 3>>,
+    rules: Rules<T>,
     inv_scale: T,
 }
 
-/// A triangle's precomputed geometry (scaled to unit size).
+/// A triangle's precomputed geometry (scaled to unit size). Edge `k` is the one opposite
+/// vertex `k`, from `p_{k+1}` to `p_{k+2}`.
 #[derive(Clone, Debug)]
 struct Triangle<T: Real> {
     vertices: [usize; 3],
-    /// `edges[k] = p_{k+2} - p_{k+1}`: the edge opposite vertex `k`.
-    edges: [Point<T, 3>; 3],
-    /// `(p_1 - p_0) x (p_2 - p_0)`.
+    /// Unit normal, oriented as `(p_1 - p_0) x (p_2 - p_0)`.
     normal: Point<T, 3>,
-    /// Below this `|det|` a point is in the triangle's plane (within rounding).
-    on_plane: T,
+    /// Unit direction of each edge.
+    along: [Point<T, 3>; 3],
+    /// Unit normal of each edge in the triangle's plane, pointing away from the triangle.
+    outward: [Point<T, 3>; 3],
+    /// Length of each edge.
+    length: [T; 3],
+    /// Distance of vertex `k` from edge `k`.
+    height: [T; 3],
+    area: T,
+    /// The largest distance of a vertex from the centroid: distances are measured in it.
+    radius: T,
+    /// Within this distance of the triangle (eight units in the last place of its longest edge)
+    /// a point is on it.
+    on_triangle: T,
+}
+
+/// A quadrature rule on a triangle: barycentric coordinates of the nodes and weights summing
+/// to 1.
+type Rule<T> = Vec<([T; 3], T)>;
+
+/// The rules by distance (in triangle radii), from near to far.
+#[derive(Clone, Debug)]
+struct Rules<T> {
+    /// 8 x 8 Gauss–Legendre on the collapsed triangle: from 5 radii.
+    near: Rule<T>,
+    /// 6 x 6: from 16 radii.
+    middle: Rule<T>,
+    /// 4 x 4: from 128 radii.
+    far: Rule<T>,
+    /// Radon's 7-point rule (degree 5): from 512 radii.
+    farthest: Rule<T>,
+}
+
+/// Beyond this distance to every vertex (in units of the mesh's size) the differences are
+/// rescaled and every triangle uses Radon's rule.
+const RESCALE_BEYOND: f64 = 1048576.0; // 2^20
+
+/// What [`MeanValue3d::compute`] found.
+enum Outcome<T> {
+    /// `out` holds the coordinates of a point on this triangle (or at a vertex).
+    Boundary(usize),
+    /// `out` holds the weights in units where the mesh's size is `1 / ratio` (a power of two);
+    /// `sum` is their sum.
+    Weights { sum: T, ratio: T },
+    /// The differences `P - X` overflow.
+    OutOfRange,
+}
+
+/// `atan(z) / z`.
+fn atan_ratio<T: Real>(z: T) -> T {
+    if z == T::zero() {
+        T::one()
+    } else {
+        z.atan() / z
+    }
+}
+
+/// `1 - atan(z) / z`, without cancellation for small `z` (its series below 1/2).
+fn atan_deficit<T: Real>(z: T) -> T {
+    if z.abs() < cast::<T>(0.5) {
+        // z^2/3 - z^4/5 + z^6/7 - ..., 24 terms (the next is below 1e-16).
+        let z2 = z * z;
+        let mut sum = T::zero();
+        for n in (1..=24).rev() {
+            let term = T::one() / cast::<T>((2 * n + 1) as f64);
+            sum = (if n % 2 == 1 { term } else { -term }) + z2 * sum;
+        }
+        z2 * sum
+    } else {
+        T::one() - z.atan() / z
+    }
+}
+
+/// Gauss–Legendre nodes and weights on `[0, 1]` (weights summing to 1), by Newton's method
+/// on the Legendre polynomial.
+fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+    let legendre = |x: f64| {
+        let (mut p0, mut p1) = (1.0, x);
+        for k in 2..=n {
+            let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+            p0 = p1;
+            p1 = p2;
+        }
+        (p1, n as f64 * (x * p1 - p0) / (x * x - 1.0))
+    };
+    (0..n)
+        .map(|i| {
+            let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+            for _ in 0..100 {
+                let (p, dp) = legendre(x);
+                let dx = p / dp;
+                x -= dx;
+                if dx.abs() < 1e-16 {
+                    break;
+                }
+            }
+            let (_, dp) = legendre(x);
+            ((x + 1.0) / 2.0, 1.0 / ((1.0 - x * x) * dp * dp))
+        })
+        .collect()
+}
+
+/// The `n x n` Gauss–Legendre product rule on the triangle collapsed from the unit square
+/// (Duffy): exact for polynomials of degree `2n - 2`.
+fn collapsed_rule<T: Real>(n: usize) -> Rule<T> {
+    let g = gauss_legendre(n);
+    let mut rule = Vec::with_capacity(n * n);
+    for &(xi, wx) in &g {
+        for &(eta, wy) in &g {
+            let (u, v) = (xi, eta * (1.0 - xi));
+            rule.push((
+                [cast(1.0 - u - v), cast(u), cast(v)],
+                cast(2.0 * wx * wy * (1.0 - xi)),
+            ));
+        }
+    }
+    rule
+}
+
+/// Radon's 7-point rule of degree 5.
+fn radon_rule<T: Real>() -> Rule<T> {
+    let r = 15f64.sqrt();
+    let (a1, b1) = ((6.0 - r) / 21.0, (9.0 + 2.0 * r) / 21.0);
+    let (a2, b2) = ((6.0 + r) / 21.0, (9.0 - 2.0 * r) / 21.0);
+    let (w1, w2) = ((155.0 - r) / 1200.0, (155.0 + r) / 1200.0);
+    [
+        ([1.0 / 3.0; 3], 9.0 / 40.0),
+        ([b1, a1, a1], w1),
+        ([a1, b1, a1], w1),
+        ([a1, a1, b1], w1),
+        ([b2, a2, a2], w2),
+        ([a2, b2, a2], w2),
+        ([a2, a2, b2], w2),
+    ]
+    .iter()
+    .map(|(b, w)| (b.map(cast), cast(*w)))
+    .collect()
 }
 
 impl<T: Real> MeanValue3d<T> {
@@ -77,25 +227,70 @@ impl<T: Real> MeanValue3d<T> {
         let scale = power_of_two_scale(shape.vertices());
         let inv_scale = T::one() / scale;
         let eps = T::default_epsilon();
+        let three = cast::<T>(3.0);
         let triangles = shape
             .facets()
             .iter()
             .map(|&vertices| {
                 let p = vertices.map(|v| shape.vertices()[v] * inv_scale);
-                let edges = std::array::from_fn(|k| p[(k + 2) % 3] - p[(k + 1) % 3]);
-                let normal = (p[1] - p[0]).cross(&(p[2] - p[0]));
-                let size = (p[1] - p[0]).norm().max((p[2] - p[0]).norm());
+                let n = (p[1] - p[0]).cross(&(p[2] - p[0]));
+                let double_area = n.norm();
+                let normal = n / double_area;
+                let centre = (p[0] + p[1] + p[2]) / three;
+                let radius = p.iter().fold(T::zero(), |m, q| m.max((q - centre).norm()));
+                let mut along = [Point::<T, 3>::zeros(); 3];
+                let mut outward = [Point::<T, 3>::zeros(); 3];
+                let mut length = [T::zero(); 3];
+                let mut height = [T::zero(); 3];
+                for k in 0..3 {
+                    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+                    let e = p[j] - p[i];
+                    length[k] = e.norm();
+                    along[k] = e / length[k];
+                    let mut o = normal.cross(&along[k]);
+                    if o.dot(&(p[k] - p[i])) > T::zero() {
+                        o = -o;
+                    }
+                    outward[k] = o;
+                    height[k] = double_area / length[k];
+                }
+                let longest = length[0].max(length[1]).max(length[2]);
                 Triangle {
                     vertices,
-                    edges,
                     normal,
-                    on_plane: cast::<T>(8.0) * eps * normal.norm() * size,
+                    along,
+                    outward,
+                    length,
+                    height,
+                    area: double_area / cast::<T>(2.0),
+                    radius,
+                    on_triangle: cast::<T>(8.0) * eps * longest,
                 }
             })
             .collect();
+        let n = shape.vertices().len();
+        let centre = shape
+            .vertices()
+            .iter()
+            .map(|v| v * inv_scale)
+            .sum::<Point<T, 3>>()
+            / cast::<T>(n as f64);
+        let offsets = shape
+            .vertices()
+            .iter()
+            .map(|v| v * inv_scale - centre)
+            .collect();
+        let rules = Rules {
+            near: collapsed_rule(8),
+            middle: collapsed_rule(6),
+            far: collapsed_rule(4),
+            farthest: radon_rule(),
+        };
         Ok(Self {
             shape,
             triangles,
+            offsets,
+            rules,
             inv_scale,
         })
     }
@@ -104,15 +299,15 @@ impl<T: Real> MeanValue3d<T> {
         &self.shape
     }
 
-    /// Unnormalized weights (scaled geometry) into `out`; `Err(facet)` if `out` holds boundary
-    /// coordinates instead.
+    /// Unnormalized weights into `out` (see [`Outcome`]); `diffs` and `dist` receive `P - X` and
+    /// `|P - X|` in the same units.
     fn compute(
         &self,
         x: &Point<T, 3>,
         diffs: &mut [Point<T, 3>],
         dist: &mut [T],
         out: &mut [T],
-    ) -> Result<T, usize> {
+    ) -> Outcome<T> {
         for ((a, d), v) in diffs
             .iter_mut()
             .zip(dist.iter_mut())
@@ -124,44 +319,202 @@ impl<T: Real> MeanValue3d<T> {
         out.iter_mut().for_each(|o| *o = T::zero());
         if let Some(v) = dist.iter().position(|d| *d == T::zero()) {
             out[v] = T::one();
-            return Err(0);
+            return Outcome::Boundary(0);
         }
-        let half = cast::<T>(0.5);
+        let limit = cast::<T>(RESCALE_BEYOND);
+        let rescale = dist.iter().any(|d| !d.is_finite() || *d > limit);
+        let ratio = if rescale {
+            self.rescale(x, diffs, dist)
+        } else {
+            Some(T::one())
+        };
+        let Some(ratio) = ratio else {
+            return Outcome::OutOfRange;
+        };
         for (ti, t) in self.triangles.iter().enumerate() {
             let a = t.vertices.map(|v| diffs[v]);
-            // c_k = a_{k+1} x a_{k+2}, computed against the exact edge: no cancellation far away.
-            let c: [Point<T, 3>; 3] = std::array::from_fn(|k| a[(k + 1) % 3].cross(&t.edges[k]));
-            // det(a_0, a_1, a_2) = a_0 . ((p_1 - p_0) x (p_2 - p_0)).
-            let det = t.normal.dot(&a[0]);
-            if det.abs() <= t.on_plane {
-                if c.iter().all(|ck| ck.dot(&t.normal) >= T::zero()) {
-                    // On the triangle (within rounding): its barycentric coordinates.
-                    let areas = c.map(|ck| ck.dot(&t.normal));
-                    let s = areas[0] + areas[1] + areas[2];
-                    out.iter_mut().for_each(|o| *o = T::zero());
-                    for k in 0..3 {
-                        out[t.vertices[k]] = areas[k] / s;
+            let d = t.vertices.map(|v| dist[v]);
+            let contribution = if rescale {
+                self.quadrature(&self.rules.farthest, t, &a, &d)
+            } else {
+                let centre = (a[0] + a[1] + a[2]) / cast::<T>(3.0);
+                let q2 = centre.norm_squared() / (t.radius * t.radius);
+                if q2 < cast::<T>(25.0) {
+                    match Self::closed_form(t, &a, &d) {
+                        Ok(c) => c,
+                        Err(bary) => {
+                            out.iter_mut().for_each(|o| *o = T::zero());
+                            for k in 0..3 {
+                                out[t.vertices[k]] = bary[k];
+                            }
+                            return Outcome::Boundary(ti);
+                        }
                     }
-                    return Err(ti);
+                } else if q2 < cast::<T>(256.0) {
+                    self.quadrature(&self.rules.near, t, &a, &d)
+                } else if q2 < cast::<T>(16384.0) {
+                    self.quadrature(&self.rules.middle, t, &a, &d)
+                } else if q2 < cast::<T>(262144.0) {
+                    self.quadrature(&self.rules.far, t, &a, &d)
+                } else {
+                    self.quadrature(&self.rules.farthest, t, &a, &d)
                 }
-                continue; // in the triangle's plane, outside it: no contribution
-            }
-            // m: the integral of the unit normal over the spherical triangle,
-            // 1/2 sum_k theta_k n_k with theta_k the angle subtended by edge k.
-            let mut m = Point::<T, 3>::zeros();
+            };
             for k in 0..3 {
-                let len = c[k].norm();
-                if len > T::zero() {
-                    let theta = len.atan2(a[(k + 1) % 3].dot(&a[(k + 2) % 3]));
-                    m += c[k] * (half * theta / len);
-                }
-            }
-            // m = sum_k lambda_k u_k, lambda_k = (n_k . m) / (n_k . u_k); w_k = lambda_k / d_k.
-            for k in 0..3 {
-                out[t.vertices[k]] += c[k].dot(&m) / det;
+                out[t.vertices[k]] += contribution[k];
             }
         }
-        Ok(out.iter().fold(T::zero(), |a, b| a + *b))
+        let sum = out.iter().fold(T::zero(), |a, b| a + *b);
+        Outcome::Weights { sum, ratio }
+    }
+
+    /// `P - X` and `|P - X|` again, divided by a power of two `s` near the largest difference
+    /// (in the user's units), so that no square overflows; returns `L / s` (`L` the mesh's
+    /// size), or `None` if a difference overflows.
+    fn rescale(&self, x: &Point<T, 3>, diffs: &mut [Point<T, 3>], dist: &mut [T]) -> Option<T> {
+        let mut largest = T::zero();
+        for (a, v) in diffs.iter_mut().zip(self.shape.vertices()) {
+            *a = v - x;
+            largest = largest.max(a.iter().fold(T::zero(), |m, c| m.max(c.abs())));
+        }
+        if !largest.is_finite() {
+            return None;
+        }
+        let inv_s = T::one() / power_of_two_near(largest);
+        for (a, d) in diffs.iter_mut().zip(dist.iter_mut()) {
+            *a *= inv_s;
+            *d = a.norm();
+        }
+        Some(inv_s / self.inv_scale)
+    }
+
+    /// `t_k = h ∫_T b_k / |P - X|^4 dA` by the quadrature `rule` (`a_k = P_k - X`).
+    fn quadrature(
+        &self,
+        rule: &Rule<T>,
+        t: &Triangle<T>,
+        a: &[Point<T, 3>; 3],
+        d: &[T; 3],
+    ) -> [T; 3] {
+        let near = nearest(d);
+        let scale = t.normal.dot(&a[near]) * t.area;
+        let mut acc = [T::zero(); 3];
+        for (b, w) in rule {
+            let aq = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+            let r2 = aq.norm_squared();
+            let f = *w / (r2 * r2);
+            for k in 0..3 {
+                acc[k] += f * b[k];
+            }
+        }
+        acc.map(|v| v * scale)
+    }
+
+    /// `t_k = h ∫_T b_k / |P - X|^4 dA` in closed form, or `Err` with the barycentric
+    /// coordinates of the foot of `X` if `X` is on the triangle (within `on_triangle`).
+    ///
+    /// In the triangle's plane, with `f` the foot of `X`, `delta_k` the distance of `f` from
+    /// edge `k` (positive inside), `nu_k` the edge's outward normal and `rho^2 = |P - f|^2 + h^2`:
+    /// `∫ b_k / rho^4 = (delta_k I_0 - nu_k . I_1) / H_k` with `I_1 = ∫ (P - f) / rho^4 =
+    /// -1/2 sum_e nu_e J_e` and `J_e = ∫_e ds / rho^2` (the divergence theorem), and `I_0 =
+    /// ∫ 1 / rho^4` either `sum_e delta_e J_e / (2 h^2)` (foot inside: every term positive) or
+    /// `-1/2 sum_e delta_e K_e`, `K_e = ∫_e ds / (rho^2 (rho^2 - h^2))` (foot outside), with the
+    /// partial fractions of `K_e` divided by `h^2` analytically. Every projection is taken from
+    /// the nearest vertex (or the nearer end of an edge), so that the rounding of `P - X` does
+    /// not dominate next to a vertex or an edge.
+    fn closed_form(t: &Triangle<T>, a: &[Point<T, 3>; 3], d: &[T; 3]) -> Result<[T; 3], [T; 3]> {
+        let signed = t.normal.dot(&a[nearest(d)]);
+        let h = signed.abs();
+        let mut delta = [T::zero(); 3];
+        let mut start = [T::zero(); 3];
+        for k in 0..3 {
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            if d[i] <= d[j] {
+                delta[k] = t.outward[k].dot(&a[i]);
+                start[k] = t.along[k].dot(&a[i]);
+            } else {
+                delta[k] = t.outward[k].dot(&a[j]);
+                start[k] = t.along[k].dot(&a[j]) - t.length[k];
+            }
+        }
+        if h <= t.on_triangle && delta.iter().all(|&e| e >= -t.on_triangle) {
+            let b: [T; 3] = std::array::from_fn(|k| delta[k].max(T::zero()) / t.height[k]);
+            let s = b[0] + b[1] + b[2];
+            return Err(b.map(|v| v / s));
+        }
+        let two = cast::<T>(2.0);
+        let half = cast::<T>(0.5);
+        // J_e = angle subtended / distance to the line, finite when that distance vanishes.
+        let j: [T; 3] = std::array::from_fn(|k| {
+            let dist = delta[k].hypot(h);
+            let (len, s1) = (t.length[k], start[k]);
+            let den = dist * dist + s1 * (s1 + len);
+            if den > T::zero() {
+                atan_ratio(dist * len / den) * len / den
+            } else {
+                (dist * len).atan2(den) / dist
+            }
+        });
+        let i0 = if delta.iter().all(|&e| e >= T::zero()) {
+            (0..3).fold(T::zero(), |acc, k| acc + delta[k] * j[k]) / (two * h * h)
+        } else {
+            let mut sum = T::zero();
+            for k in 0..3 {
+                if delta[k] == T::zero() {
+                    continue;
+                }
+                let (len, s1) = (t.length[k], start[k]);
+                let s2 = s1 + len;
+                let a = delta[k].abs();
+                let b = a.hypot(h);
+                let ab = a * b;
+                let angle = (a * len).atan2(a * a + s1 * s2);
+                let z = |s: T| s * h * h / ((a + b) * (ab + s * s));
+                let (q1, q2) = (ab + s1 * s1, ab + s2 * s2);
+                let diff = len * (ab - s1 * s2) / (q1 * q2)
+                    - (s2 * atan_deficit(z(s2)) / q2 - s1 * atan_deficit(z(s1)) / q1);
+                sum += delta[k] * (angle + a * diff) / (ab * (a + b));
+            }
+            -half * sum
+        };
+        let i1 = (t.outward[0] * j[0] + t.outward[1] * j[1] + t.outward[2] * j[2]) * -half;
+        Ok(std::array::from_fn(|k| {
+            signed * (delta[k] * i0 - t.outward[k].dot(&i1)) / t.height[k]
+        }))
+    }
+
+    /// `W`, from `sum_k w_k` or from `sum_k w_k (P_k - c).u / |X - c|`, whichever cancels less
+    /// (`diffs` as [`Self::compute`] left them, in units of `1 / ratio` times the mesh's size).
+    fn total(&self, out: &[T], diffs: &[Point<T, 3>], sum: T, ratio: T) -> T {
+        let plain_abs = out.iter().fold(T::zero(), |m, w| m + w.abs());
+        let e = self.offsets[0] * ratio - diffs[0];
+        let distance = e.norm();
+        if !(distance > T::zero() && distance.is_finite()) {
+            return sum;
+        }
+        let u = e / distance;
+        let (mut moment, mut moment_abs) = (T::zero(), T::zero());
+        for (w, o) in out.iter().zip(&self.offsets) {
+            let t = *w * o.dot(&u);
+            moment += t;
+            moment_abs += t.abs();
+        }
+        if moment_abs * sum.abs() < plain_abs * moment.abs() {
+            moment * ratio / distance
+        } else {
+            sum
+        }
+    }
+}
+
+/// The position of the smallest of three distances.
+fn nearest<T: Real>(d: &[T; 3]) -> usize {
+    if d[0] <= d[1] && d[0] <= d[2] {
+        0
+    } else if d[1] <= d[2] {
+        1
+    } else {
+        2
     }
 }
 
@@ -170,8 +523,9 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         self.shape.vertices().len()
     }
 
-    /// The coordinates at `x`; [`EvalError::Undefined`] if the weights' sum vanishes
-    /// (possible for non-convex cages far from the mesh, not observed in practice).
+    /// The coordinates at `x`; [`EvalError::Undefined`] if the weights' sum vanishes (possible
+    /// for non-convex cages, not observed in practice), [`EvalError::OutOfRange`] if the
+    /// differences `P - X` overflow.
     fn evaluate(
         &self,
         x: &Point<T, 3>,
@@ -182,12 +536,17 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         check_query(x, out, n)?;
         let (diffs, dist) = workspace.buffers(n, n);
         match self.compute(x, diffs, dist, out) {
-            Err(_) => Ok(()),
-            Ok(total) => normalize(out, total),
+            Outcome::Boundary(_) => Ok(()),
+            Outcome::Weights { sum, ratio } => {
+                let total = self.total(out, diffs, sum, ratio);
+                normalize(out, total)
+            }
+            Outcome::OutOfRange => Err(EvalError::OutOfRange),
         }
     }
 
     /// The weights `w_i` above, in the mesh's units; [`EvalError::OnBoundary`] on a triangle.
+    /// Far away they underflow (they fall like the cube of the distance).
     fn weights(
         &self,
         x: &Point<T, 3>,
@@ -198,8 +557,11 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         check_query(x, out, n)?;
         let (diffs, dist) = workspace.buffers(n, n);
         match self.compute(x, diffs, dist, out) {
-            Err(facet) => Err(EvalError::OnBoundary { facet }),
-            Ok(_) => Ok(rescale(out, self.inv_scale)),
+            Outcome::Boundary(facet) => Err(EvalError::OnBoundary { facet }),
+            Outcome::Weights { ratio, .. } => {
+                Ok(rescale(out, self.inv_scale * ratio * ratio * ratio))
+            }
+            Outcome::OutOfRange => Err(EvalError::OutOfRange),
         }
     }
 }

@@ -2,6 +2,7 @@ pub mod common;
 pub mod dd;
 
 mod accuracy;
+mod adversarial;
 mod batch;
 mod boundary;
 mod classic;
@@ -11,3 +12,4 @@ mod identities;
 mod invariance;
 mod pairing;
 mod properties;
+pub mod sweep;
