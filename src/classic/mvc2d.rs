@@ -73,8 +73,9 @@ impl<T: Real> MeanValue2d<T> {
         &self.vertices
     }
 
-    /// Weights (scaled geometry, each multiplied by `r_min`) into `out`, or the boundary answer.
-    /// Returns `Ok(Some(sum))` for weights, `Ok(None)` when `out` holds boundary coordinates.
+    /// Weights (scaled geometry, each multiplied by `r_min`) into `out`: `Ok(Some((sum,
+    /// r_min)))`; `Err(vertex or edge)` when `out` holds boundary coordinates; `Ok(None)` when a
+    /// distance overflows (the point is for [`Self::far`]).
     fn compute(
         &self,
         x: &Point<T, 2>,
@@ -89,6 +90,9 @@ impl<T: Real> MeanValue2d<T> {
             *d = (x - v) * self.inv_scale;
             *r = d.norm();
             rmin = rmin.min(*r);
+        }
+        if radii.iter().any(|r| !r.is_finite()) {
+            return Ok(None); // so far away that a distance overflows: for `far`
         }
         if let Some(v) = radii.iter().position(|r| *r == T::zero()) {
             out.iter_mut().for_each(|o| *o = T::zero());
@@ -197,7 +201,14 @@ impl<T: Real> MeanValue2d<T> {
         } else {
             plain
         };
-        normalize(out, total)
+        // Far away W does not vanish (simple polygon): a coordinate that overflows is out of range.
+        normalize(out, total).map_err(|e| {
+            if total != T::zero() && total.is_finite() {
+                EvalError::OutOfRange
+            } else {
+                e
+            }
+        })
     }
 }
 
@@ -237,8 +248,7 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
             Ok(Some((total, rmin))) if rmin <= cast::<T>(FAR) => {
                 normalize(out, total).or_else(|_| self.far(x, diffs, radii, tans, out))
             }
-            Ok(Some(_)) => self.far(x, diffs, radii, tans, out),
-            Ok(None) => Err(EvalError::Undefined),
+            Ok(Some(_)) | Ok(None) => self.far(x, diffs, radii, tans, out),
         }
     }
 
@@ -267,7 +277,7 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
         match self.compute(x, diffs, radii, tans, out) {
             Err(facet) => Err(EvalError::OnBoundary { facet }),
             Ok(Some((_, rmin))) => Ok(rescale(out, self.inv_scale / rmin)),
-            Ok(None) => Err(EvalError::Undefined),
+            Ok(None) => Err(EvalError::OutOfRange),
         }
     }
 }

@@ -539,7 +539,14 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
             Outcome::Boundary(_) => Ok(()),
             Outcome::Weights { sum, ratio } => {
                 let total = self.total(out, diffs, sum, ratio);
-                normalize(out, total)
+                // A coordinate that overflows (with a finite W) is out of range.
+                normalize(out, total).map_err(|e| {
+                    if total != T::zero() && total.is_finite() {
+                        EvalError::OutOfRange
+                    } else {
+                        e
+                    }
+                })
             }
             Outcome::OutOfRange => Err(EvalError::OutOfRange),
         }

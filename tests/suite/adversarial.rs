@@ -430,3 +430,114 @@ fn mean_value_3d_next_to_the_plane_of_a_triangle() {
         assert!(max_diff(&l, &exact) <= 1e-13, "x = {x:?}: {l:?}\n{exact:?}");
     }
 }
+
+/// Checks what the family promises at `x`: finite coordinates with partition of unity and
+/// linear precision, or `OutOfRange`.
+fn finite_or_out_of_range<const N: usize>(c: &YanSchaefer<f64, N>, x: &Point<f64, N>) -> Vec<f64> {
+    let v = c.shape().vertices();
+    match c.coordinates(x) {
+        Ok(l) => {
+            assert!(l.iter().all(|w| w.is_finite()), "x = {x:?}: {l:?}");
+            let (pu, lp) = residuals(v, x, &l);
+            assert!(
+                pu <= 1e-13 && lp <= 1e-12,
+                "x = {x:?}: {pu:e} {lp:e}, {l:?}"
+            );
+            l
+        }
+        Err(e) => {
+            assert_eq!(e, gbc::EvalError::OutOfRange, "x = {x:?}");
+            Vec::new()
+        }
+    }
+}
+
+/// Found by fuzzing: beyond 1e150 times the size the 2D fast path (`Ring`, the `polygon`
+/// constructor) returned wrong finite values (4e200 away: `[-2.8e210, 2.8e210, 0, ...]`
+/// instead of about `[-6.0e210, 6.0e210, 5.5e200, 8.9e210, -8.9e210, ...]`) and then
+/// infinities (1e299 away), where the generic path reports `OutOfRange`. A heptagon whose
+/// vertices but one lie within 1e-10 of each other.
+#[test]
+#[ignore = "issue 11: family fixes pending (2D fast paths far away)"]
+fn family_2d_fast_path_far_beyond_its_range() {
+    let v: Vec<Point<f64, 2>> = [
+        [1e-10, 0.0],
+        [3.740938811152402e-11, 4.6909888948081786e-11],
+        [0.823100401558217, 9.749279121818236e-11],
+        [-5.405813207414514e-11, 2.603302434705349e-11],
+        [-9.009688679024192e-11, -4.33883739117558e-11],
+        [-1.3351256037378876e-11, -5.849567473090942e-11],
+        [6.234898018587334e-11, -7.8183148246803e-11],
+    ]
+    .iter()
+    .map(|p| Point::from(*p))
+    .collect();
+    let c = YanSchaefer::standard(ControlShape::polygon(v).unwrap()).unwrap();
+    // Far away the coordinates grow linearly along a ray: lambda(t x) / t = lambda(x) to
+    // rounding once x is far (here 4e150 times the size; 4e100 gives the same digits).
+    let x = Point::from([4e150, 9e150]);
+    let base = finite_or_out_of_range(&c, &x);
+    assert!(!base.is_empty());
+    for t in [1e20, 1e50, 1e100, 1e149] {
+        let l = finite_or_out_of_range(&c, &(x * t));
+        if !l.is_empty() {
+            let scaled: Vec<f64> = l.iter().map(|w| w / t).collect();
+            let spread = base.iter().fold(0.0f64, |m, w| m.max(w.abs()));
+            assert!(
+                max_diff(&scaled, &base) <= 1e-12 * spread,
+                "t = {t:e}: {scaled:?} against {base:?}"
+            );
+        }
+    }
+}
+
+/// Found by fuzzing: exactly at a vertex of a polygon whose vertices span 1e161, the ring
+/// path returned `[NaN, NaN, 0, 0, 0]` (the generic path gives the unit coordinate).
+#[test]
+#[ignore = "issue 11: family fixes pending (2D fast paths at a vertex of a shape spanning 1e161)"]
+fn family_at_a_vertex_of_a_polygon_spanning_1e161() {
+    let v: Vec<Point<f64, 2>> = [
+        [0.0, 0.0],
+        [0.0, 1.2529223642866674],
+        [4.0062039396290633e152, 0.0],
+        [0.0, -6.447863595312777e161],
+        [-7.852665666919737, 0.0],
+    ]
+    .iter()
+    .map(|p| Point::from(*p))
+    .collect();
+    let c = YanSchaefer::standard(ControlShape::polygon(v.clone()).unwrap()).unwrap();
+    assert_eq!(eval(&c, v[4]), vec![0.0, 0.0, 0.0, 0.0, 1.0]);
+}
+
+/// Found by fuzzing: the unit of the on-facet test is the spread of all vertices (here 1e49,
+/// from a vertex no facet uses), so a point 5.5e16 away from a corner of size 2 was taken to
+/// be on a facet, whose coordinates then came out as `[0, 0, inf, 0, -inf, 0]`.
+#[test]
+#[ignore = "issue 11: family fixes pending (on-facet test relative to the whole vertex set)"]
+fn family_far_from_a_corner_with_a_far_unused_vertex() {
+    let v: Vec<Point<f64, 2>> = [
+        [0.0, 0.0],
+        [0.0, 0.0],
+        [1.6313304143905412, 0.0],
+        [-5.537233174056536e16, 0.0],
+        [1.7198738348902876, -0.3519800926768096],
+        [0.0, -1.039859848905005e49],
+    ]
+    .iter()
+    .map(|p| Point::from(*p))
+    .collect();
+    let shape = ControlShape::new(v.clone(), vec![[2, 4], [2, 0]]).unwrap();
+    for (beta, w) in [
+        (1.0, Weighting::Unit),
+        (7.6, Weighting::Unit),
+        (1.0, Weighting::ridge_distance(-0.77)),
+    ] {
+        let c = YanSchaefer::new(shape.clone(), beta, w).unwrap();
+        let l = finite_or_out_of_range(&c, &v[3]);
+        assert!(
+            !l.is_empty(),
+            "the coordinates at 3e16 sizes are representable"
+        );
+    }
+}

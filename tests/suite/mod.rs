@@ -8,6 +8,7 @@ mod boundary;
 mod classic;
 mod deform;
 mod errors;
+mod fuzz_constructors;
 mod identities;
 mod invariance;
 mod pairing;
