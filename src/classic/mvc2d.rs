@@ -46,6 +46,13 @@ pub struct MeanValue2d<T: Real> {
 /// [`MeanValue2d::far`]: up to here it loses at most about 5 bits to cancellation.
 const FAR: f64 = 16.0;
 
+/// Below this smallest distance to a vertex, in units of the machine epsilon times the size
+/// (`2^12 eps`: 2^-40 in f64), the point is also for [`MeanValue2d::far`], which takes each
+/// cross product `A_i` from the nearer end of its edge: from the farther end its rounding
+/// (about `eps |e|^2`) exceeds its value (`|e|` times the distance) within a few units in the
+/// last place of the vertex, and a weight can vanish.
+const NEAR: f64 = 4096.0;
+
 impl<T: Real> MeanValue2d<T> {
     /// Mean value coordinates of the closed polygon through `vertices` in order. Fails for
     /// fewer than 3 vertices, non-finite ones, or a zero-length edge.
@@ -128,16 +135,19 @@ impl<T: Real> MeanValue2d<T> {
         Ok(Some((total, rmin)))
     }
 
-    /// The coordinates at `x` away from the boundary (which [`Self::compute`] has ruled out), for
-    /// points far away or where the plain sum of the weights failed: the same half-angle
-    /// tangents from the differences `X - P_i` divided by a power of two `s` near their size (so
-    /// no square overflows or underflows), and `W` from the better-conditioned of
-    /// `sum_i w_i` and `sum_i w_i (P_i - c).u / |X - c|` (`u` the direction of `X - c`; the identity
-    /// `sum_i w_i (P_i - X) = 0` of linear precision), which does not cancel far away.
+    /// The coordinates at `x` off the boundary (which [`Self::compute`] has ruled out), for
+    /// points far away, next to a vertex, or where the plain sum of the weights failed: the
+    /// same half-angle tangents from the differences `X - P_i` divided by a power of two `s`
+    /// near their size (so no square overflows or underflows), each cross product from the
+    /// nearer end of its edge, the weights times the smallest distance (as in `compute`), and
+    /// `W` from the better-conditioned of `sum_i w_i` and `sum_i w_i (P_i - c).u / |X - c|` (`u`
+    /// the direction of `X - c`; the identity `sum_i w_i (P_i - X) = 0` of linear precision),
+    /// which does not cancel far away. A point on an edge to rounding gets its coordinates.
     ///
-    /// In these units `A_i` (a cross product) carries a factor `L / s` that the tangents of the
-    /// usual case (`D_i >= 0`) leave out: every weight carries the same factor, and the second
-    /// sum has it once more, written out as `ratio`.
+    /// In these units the cross product of an edge (in units of `L`) with `(X - P_i) / s` is
+    /// `A_i` divided by `ratio = L / s`; the tangents are kept divided by `ratio` as well (they
+    /// fall like `L / |X|`), which every weight then shares, and the second sum has the factor
+    /// once more, written out.
     fn far(
         &self,
         x: &Point<T, 2>,
@@ -159,24 +169,37 @@ impl<T: Real> MeanValue2d<T> {
         let inv_s = T::one() / s;
         // L / s, with L = 1 / inv_scale: both powers of two, so exact unless out of range.
         let ratio = inv_s / self.inv_scale;
+        let mut rmin = T::max_value().unwrap_or(T::one());
         for (d, r) in diffs.iter_mut().zip(radii.iter_mut()) {
             *d *= inv_s;
             *r = d.norm();
+            rmin = rmin.min(*r);
         }
+        let eps2 = T::default_epsilon() * T::default_epsilon();
         for i in 0..n {
             let j = (i + 1) % n;
-            let a = cross2(&self.edges[i], &diffs[i]);
+            // e x (X - P_i) = e x (X - P_j): from the nearer end, it keeps its digits there.
+            let near = if radii[j] < radii[i] { j } else { i };
+            let edge_cross = cross2(&self.edges[i], &diffs[near]); // A_i / ratio
             let d = diffs[i].dot(&diffs[j]);
             let rr = radii[i] * radii[j];
+            let a = edge_cross * ratio;
             tans[i] = if d >= T::zero() {
-                a / (rr + d)
+                edge_cross / (rr + d)
+            } else if a.abs() <= eps2 * rr {
+                // On the edge (within rounding): its barycentric coordinates.
+                let (li, lj) = segment_coordinates(&diffs[i], &diffs[j]);
+                out.iter_mut().for_each(|o| *o = T::zero());
+                out[i] = li;
+                out[j] = lj;
+                return Ok(());
             } else {
-                (rr - d) / (a * ratio * ratio)
+                (rr - d) / a / ratio
             };
         }
         let (mut plain, mut plain_abs) = (T::zero(), T::zero());
         for i in 0..n {
-            let w = (tans[(i + n - 1) % n] + tans[i]) / radii[i];
+            let w = (tans[(i + n - 1) % n] + tans[i]) * (rmin / radii[i]);
             out[i] = w;
             plain += w;
             plain_abs += w.abs();
@@ -245,7 +268,9 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
         let (radii, tans) = scalars.split_at_mut(n);
         match self.compute(x, diffs, radii, tans, out) {
             Err(_) => Ok(()),
-            Ok(Some((total, rmin))) if rmin <= cast::<T>(FAR) => {
+            Ok(Some((total, rmin)))
+                if rmin <= cast::<T>(FAR) && rmin >= cast::<T>(NEAR) * T::default_epsilon() =>
+            {
                 normalize(out, total).or_else(|_| self.far(x, diffs, radii, tans, out))
             }
             Ok(Some(_)) | Ok(None) => self.far(x, diffs, radii, tans, out),
@@ -284,7 +309,7 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
 
 /// [`MeanValue2d::compute`] and the normalization for [`LANES`] points at once, with the same
 /// operations in the same order in every lane; lanes at a vertex, on an edge, at a pole, not
-/// finite or far away (for [`MeanValue2d::far`]) are handed back.
+/// finite, far away or next to a vertex (for [`MeanValue2d::far`]) are handed back.
 impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
     fn block_scratch_len(&self) -> usize {
         4 * self.vertices.len()
@@ -311,7 +336,7 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
             Err(all) => return all,
         };
         let eps2 = Lanes::splat(T::default_epsilon() * T::default_epsilon());
-        let far = cast::<T>(FAR);
+        let (far, near) = (cast::<T>(FAR), cast::<T>(NEAR) * T::default_epsilon());
         let mut on_edge = [false; LANES];
         let at = Offsets {
             dx,
@@ -339,6 +364,7 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
                 && !at_vertex[i]
                 && !on_edge[i]
                 && rmin.0[i] <= far
+                && rmin.0[i] >= near
                 && total != T::zero()
                 && total.is_finite()
         });

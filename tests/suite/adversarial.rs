@@ -266,6 +266,47 @@ fn mean_value_2d_far_field() {
     }
 }
 
+/// Found by the sweep: one unit in the last place from a vertex, on the line of an edge
+/// beyond it, the cross product of the edge before it (taken from its far end) rounded to
+/// zero, so the vertex's weight vanished: coordinates `[.., 0, ..]` with a residual of 0.8 of
+/// the size (f64), 1.5 (f32), instead of the vertex's unit coordinate to rounding.
+#[test]
+fn mean_value_2d_one_unit_in_the_last_place_from_a_vertex() {
+    let v: Vec<Point<f64, 2>> = [
+        [-0.8980780204896647, -0.4693580460962725],
+        [-0.5878217371784491, 0.013839188025327354],
+        [0.1721178007440911, -0.11563016624246736],
+        [-0.07131014729246044, 0.37048151903072557],
+        [-0.022867204948755382, 0.9083947101517109],
+        [-0.49434090884330817, 0.9083947101517109],
+        [-1.1583338872792435, 1.0460750719468543],
+        [-1.0633983195396612, 0.5332176229001893],
+        [-1.2827958259280527, -0.027193216338086912],
+    ]
+    .iter()
+    .map(|p| Point::from(*p))
+    .collect();
+    let x = Point::from([-0.02286720494875538, 0.9083947101517109]);
+    let l = eval(&MeanValue2d::new(v.clone()).unwrap(), x);
+    let mut e = vec![0.0; 9];
+    e[4] = 1.0;
+    assert!(max_diff(&l, &e) <= 1e-15, "{l:?}");
+    let v32: Vec<Point<f32, 2>> = [
+        [-8.322442561492505e-12, 5.5118756780991873e-11],
+        [-1.1255774090557225e-10, 5.5118756780991873e-11],
+        [-7.565167936540718e-11, -3.280005086980786e-11],
+    ]
+    .iter()
+    .map(|p| Point::from([p[0] as f32, p[1] as f32]))
+    .collect();
+    let x32 = Point::from([-8.322441694130767e-12f32, 5.5118756780991873e-11]);
+    let l = MeanValue2d::new(v32).unwrap().coordinates(&x32).unwrap();
+    assert!(
+        (l[0] - 1.0).abs() <= 1e-6 && l[1].abs() <= 1e-6 && l[2].abs() <= 1e-6,
+        "{l:?}"
+    );
+}
+
 /// A perturbed icosphere (star-shaped, so closed and consistently oriented).
 fn mesh() -> (Vec<Point<f64, 3>>, Vec<[usize; 3]>) {
     let (v, f) = gbc::shapes::icosphere::<f64>(1);

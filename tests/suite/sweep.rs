@@ -958,9 +958,17 @@ struct Placed<T: Float, const N: usize> {
 }
 
 impl<T: Float, const N: usize> Placed<T, N> {
+    /// The case's geometry for messages (with every vertex and facet if `GBC_SWEEP_VERBOSE` is
+    /// set, to rebuild the shape).
     fn describe(&self) -> String {
+        let full = if std::env::var("GBC_SWEEP_VERBOSE").is_ok() {
+            let v: Vec<Vec<f64>> = self.exact.iter().map(|p| p.as_slice().to_vec()).collect();
+            format!(" vertices {v:?} facets {:?}", self.facets)
+        } else {
+            String::new()
+        };
         format!(
-            "scale {:e}, translation {:?}{}, {} vertices, {} facets",
+            "scale {:e}, translation {:?}{}, {} vertices, {} facets{full}",
             self.scale,
             self.translation.as_slice(),
             match self.origin {
