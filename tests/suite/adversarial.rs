@@ -299,7 +299,10 @@ fn mean_value_2d_one_unit_in_the_last_place_from_a_vertex() {
     .iter()
     .map(|p| Point::from([p[0] as f32, p[1] as f32]))
     .collect();
-    let x32 = Point::from([-8.322441694130767e-12f32, 5.5118756780991873e-11]);
+    let x32 = Point::from([
+        -8.322441694130767e-12f64 as f32,
+        5.5118756780991873e-11f64 as f32,
+    ]);
     let l = MeanValue2d::new(v32).unwrap().coordinates(&x32).unwrap();
     assert!(
         (l[0] - 1.0).abs() <= 1e-6 && l[1].abs() <= 1e-6 && l[2].abs() <= 1e-6,
