@@ -1,12 +1,17 @@
 //! Mean value coordinates for polygons (Floater 2003; Hormann & Floater 2006).
 
 use super::{
-    check_polygon, cross2, normalize, polygon_block, rescale, segment_coordinates, PolygonBlock,
+    at, check_polygon, dot, edge_coordinates, normalize, normalized, polygon_block,
+    polygon_block_len, polygon_offsets, rescale, Offset, PolygonBlock,
 };
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
-use crate::lanes::{self, BlockKernel, Lanes, LANES};
+use crate::kernel::{self, run_blocks, BlockKernel};
+use crate::lanes::{LaneMask, Lanes, LANES};
+use crate::located::Location;
+use crate::num::{Mask, Num};
 use crate::shape::power_of_two_scale;
+use crate::tolerance::{self, largest_finite};
 use crate::{cast, Point, Real};
 
 /// Mean value coordinates for a closed polygon, convex or not, on the whole plane
@@ -29,21 +34,24 @@ use crate::{cast, Point, Real};
 /// coordinates are computed from distances scaled by a power of two (nothing overflows) and
 /// `W` from the identity of linear precision, `sum_i w_i (P_i - c) = W (X - c)`, whichever of the
 /// two sums cancels less. They stay accurate at any distance whose coordinates are
-/// representable. For a simple polygon the weights' sum never vanishes; for a self-intersecting
-/// one it can, and such points give [`EvalError::Undefined`].
+/// representable (beyond, [`EvalError::OutOfRange`]). Within a few thousand units in the last
+/// place of a vertex the cross products are taken from the nearer end of each edge. For a
+/// simple polygon the weights' sum never vanishes; for a self-intersecting one it can, and such
+/// points give [`EvalError::Undefined`].
 #[derive(Clone, Debug)]
 pub struct MeanValue2d<T: Real> {
     vertices: Vec<Point<T, 2>>,
     /// `(P_{i+1} - P_i) / L`, precomputed so no cross product cancels far away.
     edges: Vec<Point<T, 2>>,
     /// `(P_i - c) / L`, with `c` the centroid of the vertices: for `W` far away.
-    offsets: Vec<Point<T, 2>>,
+    centred: Vec<Point<T, 2>>,
     inv_scale: T,
 }
 
 /// From this smallest distance to a vertex on (in units of the polygon's size, a power of two
-/// within a factor 2 of its largest coordinate spread), the sum of the weights is computed by
-/// [`MeanValue2d::far`]: up to here it loses at most about 5 bits to cancellation.
+/// within a factor 2 of its largest coordinate spread), the coordinates are computed by
+/// [`MeanValue2d::far`]: up to here the plain sum of the weights loses at most about 5 bits to
+/// cancellation.
 const FAR: f64 = 16.0;
 
 /// Below this smallest distance to a vertex, in units of the machine epsilon times the size
@@ -52,6 +60,30 @@ const FAR: f64 = 16.0;
 /// (about `eps |e|^2`) exceeds its value (`|e|` times the distance) within a few units in the
 /// last place of the vertex, and a weight can vanish.
 const NEAR: f64 = 4096.0;
+
+/// `tan(alpha_i / 2)` for the edge `e = P_j - P_i` from the offsets `di = X - P_i`,
+/// `dj = X - P_j` (one division: numerator and denominator are chosen first), and whether `X`
+/// is on the edge (within rounding: `D < 0` and `|A| <= eps^2 r_i r_j`).
+#[inline(always)]
+fn half_tan<V: Num>(e: &Point<V::Scalar, 2>, di: Offset<V>, dj: Offset<V>) -> (V, V::Mask) {
+    // (P_i - X) x (P_j - X) = (P_i - X) x (P_j - P_i): no cancellation far away.
+    let a = V::splat(e[0]) * di.y - V::splat(e[1]) * di.x;
+    let d = dot(di, dj);
+    let rr = di.r * dj.r;
+    let on = d.lt(V::zero())
+        & a.abs()
+            .le(V::splat(tolerance::on_facet::<V::Scalar>()) * rr);
+    let positive = d.ge(V::zero());
+    let tan = V::select(positive, a, rr - d) / V::select(positive, rr + d, a);
+    (tan, on)
+}
+
+/// The weight of a vertex from the half-angle tangents of its two edges, its distance `r` and
+/// the smallest distance `rmin` (every weight is scaled by it, so none overflows).
+#[inline(always)]
+fn weight<V: Num>(tan_prev: V, tan_next: V, r: V, rmin: V) -> V {
+    (tan_prev + tan_next) * (rmin / r)
+}
 
 impl<T: Real> MeanValue2d<T> {
     /// Mean value coordinates of the closed polygon through `vertices` in order. Fails for
@@ -67,11 +99,11 @@ impl<T: Real> MeanValue2d<T> {
             .map(|i| (vertices[(i + 1) % n] - vertices[i]) / scale)
             .collect();
         let centre = vertices.iter().map(|v| v / scale).sum::<Point<T, 2>>() / cast::<T>(n as f64);
-        let offsets = vertices.iter().map(|v| v / scale - centre).collect();
+        let centred = vertices.iter().map(|v| v / scale - centre).collect();
         Ok(Self {
             vertices,
             edges,
-            offsets,
+            centred,
             inv_scale: T::one() / scale,
         })
     }
@@ -80,55 +112,39 @@ impl<T: Real> MeanValue2d<T> {
         &self.vertices
     }
 
-    /// Weights (scaled geometry, each multiplied by `r_min`) into `out`: `Ok(Some((sum,
-    /// r_min)))`; `Err(vertex or edge)` when `out` holds boundary coordinates; `Ok(None)` when a
+    /// The weights (scaled geometry, each multiplied by `r_min`) into `out`, their sum and
+    /// `r_min`; or the boundary coordinates in `out` and where the point is; or `None` when a
     /// distance overflows (the point is for [`Self::far`]).
     fn compute(
         &self,
         x: &Point<T, 2>,
-        diffs: &mut [Point<T, 2>],
-        radii: &mut [T],
+        offsets: &mut [[T; 3]],
         tans: &mut [T],
         out: &mut [T],
-    ) -> Result<Option<(T, T)>, usize> {
+    ) -> Result<Option<(T, T)>, Location> {
         let n = self.vertices.len();
-        let mut rmin = T::max_value().unwrap_or(T::one());
-        for ((d, r), v) in diffs.iter_mut().zip(radii.iter_mut()).zip(&self.vertices) {
-            *d = (x - v) * self.inv_scale;
-            *r = d.norm();
-            rmin = rmin.min(*r);
+        if let Some(vertex) = polygon_offsets(&self.vertices, self.inv_scale, x, offsets, out) {
+            return Err(vertex);
         }
-        if radii.iter().any(|r| !r.is_finite()) {
-            return Ok(None); // so far away that a distance overflows: for `far`
+        if offsets.iter().any(|o| !o[2].is_finite()) {
+            return Ok(None);
         }
-        if let Some(v) = radii.iter().position(|r| *r == T::zero()) {
-            out.iter_mut().for_each(|o| *o = T::zero());
-            out[v] = T::one();
-            return Err(v);
-        }
-        let eps2 = T::default_epsilon() * T::default_epsilon();
-        for i in 0..n {
+        let offsets = &*offsets;
+        let rmin = offsets
+            .iter()
+            .fold(largest_finite::<T>(), |m, o| m.min(o[2]));
+        for (i, (tan, e)) in tans.iter_mut().zip(&self.edges).enumerate() {
             let j = (i + 1) % n;
-            // (P_i - X) x (P_j - X) = (P_i - X) x (P_j - P_i): no cancellation far away.
-            let a = cross2(&self.edges[i], &diffs[i]);
-            let d = diffs[i].dot(&diffs[j]);
-            let rr = radii[i] * radii[j];
-            tans[i] = if d >= T::zero() {
-                a / (rr + d)
-            } else if a.abs() <= eps2 * rr {
-                // On the edge (within rounding): its barycentric coordinates.
-                let (li, lj) = segment_coordinates(&diffs[i], &diffs[j]);
-                out.iter_mut().for_each(|o| *o = T::zero());
-                out[i] = li;
-                out[j] = lj;
-                return Err(i);
-            } else {
-                (rr - d) / a
-            };
+            let (di, dj) = (at(offsets, i), at(offsets, j));
+            let (t, on) = half_tan(e, di, dj);
+            if on {
+                return Err(edge_coordinates(out, (i, j), (di, dj)));
+            }
+            *tan = t;
         }
         let mut total = T::zero();
         for i in 0..n {
-            let w = (tans[(i + n - 1) % n] + tans[i]) * (rmin / radii[i]);
+            let w = weight(tans[(i + n - 1) % n], tans[i], offsets[i][2], rmin);
             out[i] = w;
             total += w;
         }
@@ -151,67 +167,66 @@ impl<T: Real> MeanValue2d<T> {
     fn far(
         &self,
         x: &Point<T, 2>,
-        diffs: &mut [Point<T, 2>],
-        radii: &mut [T],
+        offsets: &mut [[T; 3]],
         tans: &mut [T],
         out: &mut [T],
     ) -> Result<(), EvalError> {
         let n = self.vertices.len();
         let mut largest = T::zero();
-        for (d, v) in diffs.iter_mut().zip(&self.vertices) {
-            *d = x - v;
-            largest = largest.max(d[0].abs()).max(d[1].abs());
+        for (o, v) in offsets.iter_mut().zip(&self.vertices) {
+            let (dx, dy) = (x[0] - v[0], x[1] - v[1]);
+            largest = largest.max(dx.abs()).max(dy.abs());
+            *o = [dx, dy, T::zero()];
         }
         if !largest.is_finite() || largest == T::zero() {
             return Err(EvalError::OutOfRange);
         }
-        let s = power_of_two_near(largest);
-        let inv_s = T::one() / s;
+        let inv_s = T::one() / power_of_two_near(largest);
         // L / s, with L = 1 / inv_scale: both powers of two, so exact unless out of range.
         let ratio = inv_s / self.inv_scale;
-        let mut rmin = T::max_value().unwrap_or(T::one());
-        for (d, r) in diffs.iter_mut().zip(radii.iter_mut()) {
-            *d *= inv_s;
-            *r = d.norm();
-            rmin = rmin.min(*r);
+        let mut rmin = largest_finite::<T>();
+        for o in offsets.iter_mut() {
+            let (dx, dy) = (o[0] * inv_s, o[1] * inv_s);
+            let r = (dx * dx + dy * dy).sqrt();
+            rmin = rmin.min(r);
+            *o = [dx, dy, r];
         }
-        let eps2 = T::default_epsilon() * T::default_epsilon();
-        for i in 0..n {
+        let offsets = &*offsets;
+        let on_edge = tolerance::on_facet::<T>();
+        for (i, (tan, e)) in tans.iter_mut().zip(&self.edges).enumerate() {
             let j = (i + 1) % n;
-            // e x (X - P_i) = e x (X - P_j): from the nearer end, it keeps its digits there.
-            let near = if radii[j] < radii[i] { j } else { i };
-            let edge_cross = cross2(&self.edges[i], &diffs[near]); // A_i / ratio
-            let d = diffs[i].dot(&diffs[j]);
-            let rr = radii[i] * radii[j];
-            let a = edge_cross * ratio;
-            tans[i] = if d >= T::zero() {
+            let (di, dj) = (at(offsets, i), at(offsets, j));
+            // e x (X - P_i) = e x (X - P_j): from the nearer end it keeps its digits there.
+            let near = if dj.r < di.r { dj } else { di };
+            let edge_cross = e[0] * near.y - e[1] * near.x; // A_i / ratio
+            let d = dot(di, dj);
+            let rr = di.r * dj.r;
+            *tan = if d >= T::zero() {
                 edge_cross / (rr + d)
-            } else if a.abs() <= eps2 * rr {
-                // On the edge (within rounding): its barycentric coordinates.
-                let (li, lj) = segment_coordinates(&diffs[i], &diffs[j]);
-                out.iter_mut().for_each(|o| *o = T::zero());
-                out[i] = li;
-                out[j] = lj;
-                return Ok(());
             } else {
+                let a = edge_cross * ratio;
+                if a.abs() <= on_edge * rr {
+                    edge_coordinates(out, (i, j), (di, dj));
+                    return Ok(());
+                }
                 (rr - d) / a / ratio
             };
         }
         let (mut plain, mut plain_abs) = (T::zero(), T::zero());
         for i in 0..n {
-            let w = (tans[(i + n - 1) % n] + tans[i]) * (rmin / radii[i]);
+            let w = weight(tans[(i + n - 1) % n], tans[i], offsets[i][2], rmin);
             out[i] = w;
             plain += w;
             plain_abs += w.abs();
         }
         // X - c in the same units, from the first vertex: (X - P_0) / s + (P_0 - c) / s.
-        let e = diffs[0] + self.offsets[0] * ratio;
+        let e = Point::<T, 2>::new(offsets[0][0], offsets[0][1]) + self.centred[0] * ratio;
         let distance = e.norm();
         let total = if distance > T::zero() && distance.is_finite() {
             let u = e / distance;
             let (mut moment, mut moment_abs) = (T::zero(), T::zero());
-            for (w, o) in out.iter().zip(&self.offsets) {
-                let t = *w * o.dot(&u);
+            for (w, c) in out.iter().zip(&self.centred) {
+                let t = *w * c.dot(&u);
                 moment += t;
                 moment_abs += t.abs();
             }
@@ -224,7 +239,8 @@ impl<T: Real> MeanValue2d<T> {
         } else {
             plain
         };
-        // Far away W does not vanish (simple polygon): a coordinate that overflows is out of range.
+        // Off the boundary W does not vanish (simple polygon): a coordinate that overflows is
+        // out of range.
         normalize(out, total).map_err(|e| {
             if total != T::zero() && total.is_finite() {
                 EvalError::OutOfRange
@@ -233,20 +249,13 @@ impl<T: Real> MeanValue2d<T> {
             }
         })
     }
-}
 
-/// A power of two within a factor 2 of `v` (finite, positive).
-pub(super) fn power_of_two_near<T: Real>(v: T) -> T {
-    let two = cast::<T>(2.0);
-    let exponent: f64 = v.log2().floor().to_subset().unwrap_or(0.0);
-    let p = two.powi(exponent as i32);
-    // log2 may round across a power of two; one step fixes it.
-    if p > v {
-        p / two
-    } else if p * two <= v {
-        p * two
-    } else {
-        p
+    /// Splits the workspace into the offsets (`[x, y, r]` per vertex) and the tangents.
+    fn scratch<'a>(&self, workspace: &'a mut Workspace<T, 2>) -> (&'a mut [[T; 3]], &'a mut [T]) {
+        let n = self.vertices.len();
+        let (_, scalars) = workspace.buffers(0, 4 * n);
+        let (offsets, tans) = scalars.split_at_mut(3 * n);
+        (offsets.as_chunks_mut::<3>().0, tans)
     }
 }
 
@@ -262,18 +271,16 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
         workspace: &mut Workspace<T, 2>,
         out: &mut [T],
     ) -> Result<(), EvalError> {
-        let n = self.vertices.len();
-        check_query(x, out, n)?;
-        let (diffs, scalars) = workspace.buffers(n, 2 * n);
-        let (radii, tans) = scalars.split_at_mut(n);
-        match self.compute(x, diffs, radii, tans, out) {
+        check_query(x, out, self.vertices.len())?;
+        let (offsets, tans) = self.scratch(workspace);
+        match self.compute(x, offsets, tans, out) {
             Err(_) => Ok(()),
             Ok(Some((total, rmin)))
                 if rmin <= cast::<T>(FAR) && rmin >= cast::<T>(NEAR) * T::default_epsilon() =>
             {
-                normalize(out, total).or_else(|_| self.far(x, diffs, radii, tans, out))
+                normalize(out, total).or_else(|_| self.far(x, offsets, tans, out))
             }
-            Ok(Some(_)) | Ok(None) => self.far(x, diffs, radii, tans, out),
+            Ok(_) => self.far(x, offsets, tans, out),
         }
     }
 
@@ -285,34 +292,35 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
         workspace: &mut Workspace<T, 2>,
         out: &mut [T],
     ) -> Result<(), EvalError> {
-        lanes::evaluate_rows(self, self, points, workspace, out)
+        run_blocks(self, self, points, workspace, out)
     }
 
-    /// The weights `w_i` above, in the polygon's units; [`EvalError::OnBoundary`] on an edge.
+    /// The weights `w_i` above, in the polygon's units; [`EvalError::OnBoundary`] on an edge
+    /// (edge `i` runs from vertex `i` to `i + 1`) or at a vertex (the edge that starts there).
     fn weights(
         &self,
         x: &Point<T, 2>,
         workspace: &mut Workspace<T, 2>,
         out: &mut [T],
     ) -> Result<T, EvalError> {
-        let n = self.vertices.len();
-        check_query(x, out, n)?;
-        let (diffs, scalars) = workspace.buffers(n, 2 * n);
-        let (radii, tans) = scalars.split_at_mut(n);
-        match self.compute(x, diffs, radii, tans, out) {
-            Err(facet) => Err(EvalError::OnBoundary { facet }),
+        check_query(x, out, self.vertices.len())?;
+        let (offsets, tans) = self.scratch(workspace);
+        match self.compute(x, offsets, tans, out) {
+            Err(location) => Err(location
+                .boundary_error(|v| v)
+                .unwrap_or(EvalError::Undefined)),
             Ok(Some((_, rmin))) => Ok(rescale(out, self.inv_scale / rmin)),
             Ok(None) => Err(EvalError::OutOfRange),
         }
     }
 }
 
-/// [`MeanValue2d::compute`] and the normalization for [`LANES`] points at once, with the same
-/// operations in the same order in every lane; lanes at a vertex, on an edge, at a pole, not
-/// finite, far away or next to a vertex (for [`MeanValue2d::far`]) are handed back.
+/// [`MeanValue2d::compute`] and the normalization for [`LANES`] points at once, through the
+/// same formulas; lanes at a vertex, on an edge, at a pole, not finite, far away or next to a
+/// vertex (for [`MeanValue2d::far`]) are handed back.
 impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
     fn block_scratch_len(&self) -> usize {
-        4 * self.vertices.len()
+        polygon_block_len(self.vertices.len())
     }
 
     #[inline(always)]
@@ -320,14 +328,12 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
         &self,
         x: &[Point<T, 2>; LANES],
         rows: [&mut [T]; LANES],
-        scratch: &mut [[T; LANES]],
+        scratch: &mut [Lanes<T>],
     ) -> u32 {
         let n = self.vertices.len();
         let PolygonBlock {
             redo,
-            dx,
-            dy,
-            radii,
+            offsets,
             rest: weights,
             rmin,
             at_vertex,
@@ -335,76 +341,47 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
             Ok(block) => block,
             Err(all) => return all,
         };
-        let eps2 = Lanes::splat(T::default_epsilon() * T::default_epsilon());
-        let (far, near) = (cast::<T>(FAR), cast::<T>(NEAR) * T::default_epsilon());
-        let mut on_edge = [false; LANES];
-        let at = Offsets {
-            dx,
-            dy,
-            radii: &*radii,
-        };
-        let last = at.half_tan(&self.edges[n - 1], (n - 1, 0), eps2, &mut on_edge);
+        let offsets = &*offsets;
+        let mut on_edge = LaneMask::splat(false);
+        let (last, on) = half_tan(&self.edges[n - 1], at(offsets, n - 1), at(offsets, 0));
+        on_edge = on_edge | on;
         let mut previous = last;
-        let mut total = Lanes::splat(T::zero());
+        let mut total = Lanes::zero();
         for (i, w) in weights.iter_mut().enumerate() {
             let t = if i + 1 < n {
-                at.half_tan(&self.edges[i], (i, i + 1), eps2, &mut on_edge)
+                let (t, on) = half_tan(&self.edges[i], at(offsets, i), at(offsets, i + 1));
+                on_edge = on_edge | on;
+                t
             } else {
                 last
             };
-            let weight = (previous + t) * (rmin / Lanes(at.radii[i]));
-            *w = weight.0;
+            let weight = weight(previous, t, at(offsets, i).r, rmin);
+            *w = weight;
             total = total + weight;
             previous = t;
         }
         // Normalize, as `normalize` does.
-        let usable = std::array::from_fn(|i| {
-            let total = total.0[i];
-            redo & (1 << i) == 0
-                && !at_vertex[i]
-                && !on_edge[i]
-                && rmin.0[i] <= far
-                && rmin.0[i] >= near
-                && total != T::zero()
-                && total.is_finite()
-        });
-        redo | lanes::write_rows(rows, weights, total, usable, |w, inv, total| {
-            if inv.is_finite() {
-                w * inv
-            } else {
-                w / total
-            }
-        })
+        let near = cast::<T>(NEAR) * T::default_epsilon();
+        let usable = !(LaneMask::from_bits(redo) | at_vertex | on_edge)
+            & !total.eq(Lanes::zero())
+            & total.is_finite()
+            & rmin.le(Lanes::splat(cast::<T>(FAR)))
+            & rmin.ge(Lanes::splat(near));
+        redo | kernel::write_rows(rows, weights, total, usable, normalized)
     }
 }
 
-/// The block kernel's per-vertex `X - P_i` and `|X - P_i|`, per lane.
-struct Offsets<'a, T> {
-    dx: &'a [[T; LANES]],
-    dy: &'a [[T; LANES]],
-    radii: &'a [[T; LANES]],
-}
-
-impl<T: Real> Offsets<'_, T> {
-    /// `tan(alpha_i / 2)` for the edge `e` from vertex `i` to `j`, per lane, as in
-    /// [`MeanValue2d::compute`] (one division: numerator and denominator are chosen first);
-    /// marks the lanes on the edge.
-    #[inline(always)]
-    fn half_tan(
-        &self,
-        e: &Point<T, 2>,
-        (i, j): (usize, usize),
-        eps2: Lanes<T>,
-        on_edge: &mut [bool; LANES],
-    ) -> Lanes<T> {
-        let (di_x, di_y) = (Lanes(self.dx[i]), Lanes(self.dy[i]));
-        let a = Lanes::splat(e[0]) * di_y - Lanes::splat(e[1]) * di_x;
-        let d = di_x * Lanes(self.dx[j]) + di_y * Lanes(self.dy[j]);
-        let rr = Lanes(self.radii[i]) * Lanes(self.radii[j]);
-        let near = eps2 * rr;
-        for (k, on) in on_edge.iter_mut().enumerate() {
-            *on |= d.0[k] < T::zero() && a.0[k].abs() <= near.0[k];
-        }
-        Lanes::select_nonnegative(d, a, rr - d) / Lanes::select_nonnegative(d, rr + d, a)
+/// A power of two within a factor 2 of `v` (finite, positive).
+pub(super) fn power_of_two_near<T: Real>(v: T) -> T {
+    let two = cast::<T>(2.0);
+    let exponent: f64 = v.log2().floor().to_subset().unwrap_or(0.0);
+    let p = two.powi(exponent as i32);
+    // log2 may round across a power of two; one step fixes it.
+    if p > v {
+        p / two
+    } else if p * two <= v {
+        p * two
+    } else {
+        p
     }
 }

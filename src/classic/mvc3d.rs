@@ -4,7 +4,9 @@ use super::mvc2d::power_of_two_near;
 use super::{normalize, rescale};
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
+use crate::located::{unit_coordinates, Location};
 use crate::shape::{power_of_two_scale, ControlShape};
+use crate::tolerance;
 use crate::{cast, Point, Real};
 use std::collections::HashMap;
 
@@ -65,8 +67,8 @@ struct Triangle<T: Real> {
     area: T,
     /// The largest distance of a vertex from the centroid: distances are measured in it.
     radius: T,
-    /// Within this distance of the triangle (eight units in the last place of its longest edge)
-    /// a point is on it.
+    /// Within this distance of the triangle (`tolerance::on_plane`, eight units in the last
+    /// place, of its longest edge) a point is on it.
     on_triangle: T,
 }
 
@@ -93,8 +95,8 @@ const RESCALE_BEYOND: f64 = 1048576.0; // 2^20
 
 /// What [`MeanValue3d::compute`] found.
 enum Outcome<T> {
-    /// `out` holds the coordinates of a point on this triangle (or at a vertex).
-    Boundary(usize),
+    /// `out` holds the coordinates of a point at a vertex or on a triangle.
+    Boundary(Location),
     /// `out` holds the weights in units where the mesh's size is `1 / ratio` (a power of two);
     /// `sum` is their sum.
     Weights { sum: T, ratio: T },
@@ -226,7 +228,6 @@ impl<T: Real> MeanValue3d<T> {
         }
         let scale = power_of_two_scale(shape.vertices());
         let inv_scale = T::one() / scale;
-        let eps = T::default_epsilon();
         let three = cast::<T>(3.0);
         let triangles = shape
             .facets()
@@ -264,7 +265,7 @@ impl<T: Real> MeanValue3d<T> {
                     height,
                     area: double_area / cast::<T>(2.0),
                     radius,
-                    on_triangle: cast::<T>(8.0) * eps * longest,
+                    on_triangle: tolerance::on_plane::<T>() * longest,
                 }
             })
             .collect();
@@ -299,6 +300,15 @@ impl<T: Real> MeanValue3d<T> {
         &self.shape
     }
 
+    /// The first triangle that has vertex `v` (every vertex of a closed mesh has one).
+    fn facet_of_vertex(&self, v: usize) -> usize {
+        self.shape
+            .facets()
+            .iter()
+            .position(|t| t.contains(&v))
+            .unwrap_or(0)
+    }
+
     /// Unnormalized weights into `out` (see [`Outcome`]); `diffs` and `dist` receive `P - X` and
     /// `|P - X|` in the same units.
     fn compute(
@@ -316,11 +326,11 @@ impl<T: Real> MeanValue3d<T> {
             *a = (v - x) * self.inv_scale;
             *d = a.norm();
         }
-        out.iter_mut().for_each(|o| *o = T::zero());
         if let Some(v) = dist.iter().position(|d| *d == T::zero()) {
-            out[v] = T::one();
-            return Outcome::Boundary(0);
+            unit_coordinates(out, v);
+            return Outcome::Boundary(Location::Vertex(v));
         }
+        out.iter_mut().for_each(|o| *o = T::zero());
         let limit = cast::<T>(RESCALE_BEYOND);
         let rescale = dist.iter().any(|d| !d.is_finite() || *d > limit);
         let ratio = if rescale {
@@ -347,7 +357,7 @@ impl<T: Real> MeanValue3d<T> {
                             for k in 0..3 {
                                 out[t.vertices[k]] = bary[k];
                             }
-                            return Outcome::Boundary(ti);
+                            return Outcome::Boundary(Location::Facet(ti));
                         }
                     }
                 } else if q2 < cast::<T>(256.0) {
@@ -552,8 +562,9 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         }
     }
 
-    /// The weights `w_i` above, in the mesh's units; [`EvalError::OnBoundary`] on a triangle.
-    /// Far away they underflow (they fall like the cube of the distance).
+    /// The weights `w_i` above, in the mesh's units; [`EvalError::OnBoundary`] on a triangle
+    /// (or at a vertex: the first triangle that has it). Far away they underflow (they fall
+    /// like the cube of the distance).
     fn weights(
         &self,
         x: &Point<T, 3>,
@@ -564,7 +575,9 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         check_query(x, out, n)?;
         let (diffs, dist) = workspace.buffers(n, n);
         match self.compute(x, diffs, dist, out) {
-            Outcome::Boundary(facet) => Err(EvalError::OnBoundary { facet }),
+            Outcome::Boundary(location) => Err(location
+                .boundary_error(|v| self.facet_of_vertex(v))
+                .unwrap_or(EvalError::Undefined)),
             Outcome::Weights { ratio, .. } => {
                 Ok(rescale(out, self.inv_scale * ratio * ratio * ratio))
             }

@@ -194,6 +194,7 @@ fn probes<const N: usize>(v: &[Point<f64, N>], seed: u64) -> Vec<Point<f64, N>> 
         .copied()
         .collect();
     let mut out = finite.clone();
+    use super::common::RandomPoints;
     let mut rng = super::common::Rng(seed);
     if let Some(first) = finite.first() {
         let centre = finite

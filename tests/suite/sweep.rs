@@ -24,7 +24,7 @@
 //!   one-point `evaluate` bit for bit.
 #![allow(dead_code)]
 
-use super::common::Rng;
+use super::common::{perturb, RandomPoints, Rng};
 use gbc::{
     BarycentricCoordinates, ControlShape, EvalError, FloaterHormannKos, MeanValue2d, MeanValue3d,
     Point, Real, Weighting, Workspace, YanSchaefer,
@@ -727,10 +727,6 @@ impl<const N: usize> Geometry<N> {
             build: Build::Edges,
         }
     }
-}
-
-fn perturb<const N: usize>(v: &[Point<f64, N>], rng: &mut Rng, amount: f64) -> Vec<Point<f64, N>> {
-    v.iter().map(|p| p + rng.point::<N>(amount)).collect()
 }
 
 fn closed(n: usize) -> Vec<[usize; 2]> {
