@@ -57,7 +57,7 @@ use crate::coordinates::{
     check_gradient_query, check_query, evaluate_each, BarycentricCoordinates, Workspace,
 };
 use crate::error::{EvalError, ShapeError};
-use crate::kernel::run_blocks;
+use crate::kernel::{run_blocks, run_gradient_blocks};
 use crate::power::Power;
 use crate::shape::{power_of_two_scale, ControlShape};
 use crate::tolerance;
@@ -305,12 +305,47 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
         gradients: &mut [T],
     ) -> Result<(), EvalError> {
         check_gradient_query(x, out, gradients, self.vertex_count())?;
+        let done = match &self.fast_path {
+            FastPath::Ring(ring) => {
+                let scratch = workspace.duals(ring.gradient_scratch_len());
+                ring.evaluate_gradients(x[0], x[1], scratch, out, gradients)
+            }
+            FastPath::Planar(planar) => {
+                let scratch = workspace.duals(planar.gradient_scratch_len());
+                planar.evaluate_gradients(x[0], x[1], scratch, out, gradients)
+            }
+            FastPath::Generic => false,
+        };
+        if done {
+            return Ok(());
+        }
         self.gradients_generic(x, workspace, out, gradients)?;
         if !matches!(self.fast_path, FastPath::Generic) {
             // The values as the fast path gives them.
             self.evaluate(x, workspace, out)?;
         }
         Ok(())
+    }
+
+    /// The coordinates and their gradients at many points, equal bit for bit to
+    /// [`evaluate_with_gradients`](Self::evaluate_with_gradients) at each; four at a time in
+    /// the generic path.
+    fn gradient_rows(
+        &self,
+        points: &[Point<T, N>],
+        workspace: &mut Workspace<T, N>,
+        out: &mut [T],
+        gradients: &mut [T],
+    ) -> Result<(), EvalError> {
+        match &self.fast_path {
+            FastPath::Generic => run_gradient_blocks(self, self, points, workspace, out, gradients),
+            FastPath::Ring(ring) => {
+                run_gradient_blocks(self, ring, points, workspace, out, gradients)
+            }
+            FastPath::Planar(planar) => {
+                run_gradient_blocks(self, planar, points, workspace, out, gradients)
+            }
+        }
     }
 
     /// The paper's homogeneous weights `w_P` (Eq. 7, 11, 13; with the dimension constant kappa
