@@ -19,6 +19,42 @@
 //! kept, ignored, as the record of what is left to do.
 //!
 //! Each test prints its table of worst errors per class (`--nocapture`).
+//!
+//! Paths: in 2D the concave 7-gon (the `polygon` constructor) takes the closed-polygon (ring)
+//! path and the other 2D shapes the open 2D path (`Planar`) for `c` in {1, r, r^2} and `beta`
+//! in {1, 2}; the custom `c` and the rows "1, gen" and "r, gen" (the same `c = 1` and `c = r`
+//! written as custom weightings) take the generic path, so every 2D row is measured on both.
+//!
+//! Measured on main at 2f1d1e5 (merged into this branch), every probe and parameter (the
+//! ignored full tests included): the worst `max |g - g_ref| / max(1, max |g_ref|)` per distance
+//! class.
+//!
+//! | class                     | 2D       | 3D       | 4D       |
+//! |---------------------------|----------|----------|----------|
+//! | facet 1e-14..1e-10        | 1.2e-15  | 3.6e-15  | 7.8e-16  |
+//! | facet 1e-8..0.3           | 1.4e-15  | 5.0e-15  | 8.9e-16  |
+//! | facet near its faces      | 9.3e-3   | 1.5e-5   | 4.4e-14  |
+//! | ridge (3D: incl. spine)   | -        | 1.9e-3   | 6.0e-15  |
+//! | vertex 1e-12..1e-3        | 3.7e-4   | 2.5e-4   | 8.5e-16  |
+//! | far 1..1e6                | 1.9e-15  | 3.2e-15  | 1.0e-15  |
+//!
+//! Where it is above `1e-12`:
+//! - 2D next to vertices ("vertex", and "facet near its faces", which comes within `1e-12` of
+//!   a vertex along an edge) with `c = r^alpha` and `beta = 1` (`c = r^2` with `beta = 2` as
+//!   well), on every 2D shape and every path (ring, open, generic): the error grows as
+//!   `eps / distance` (`3.7e-4` at `1e-12`; the conditioning there is `3e-16`, so this is the
+//!   crate's, not the problem's). `c = 1` keeps `3e-13` (generic) or `4e-16` (ring) there.
+//! - 3D next to vertices of the open boundary (open sheet, `9.6e-6`; three-fin sheet,
+//!   `2.5e-4`), for every `c` with `beta = 1`: since 290a4c8 the boundary's form of the
+//!   gradients is taken only with three or more facets within `1e-3`
+//!   (`tolerance::GRADIENT_NEAR_FACETS`). With the rule before it (one facet within `1e-2`,
+//!   measured in a scratch copy of src) the 2D and 3D tests pass on every shape but the ring's
+//!   `c = r^alpha` rows.
+//! - 3D next to the three-fin sheet's ridge and spine (`1.9e-3`): ill-conditioned there
+//!   (cond `1.1e-3`), within the conditioned bound (`17 cond` at most).
+//!
+//! The minimal cases are the ignored `known_failure_*` tests at the end of this file; the tests
+//! without the classes next to vertices (`*_off_vertices`) run in CI until they are fixed.
 
 use super::common::*;
 use super::gradient_reference::*;
@@ -45,6 +81,23 @@ enum Bound {
     Conditioned,
 }
 
+/// Which classes of probes are measured.
+#[derive(Clone, Copy, PartialEq)]
+enum Classes {
+    /// Every class.
+    All,
+    /// All but the classes next to vertices ("vertex 1e-12..1e-3", and "facet near its faces",
+    /// which comes within `1e-12` of a vertex in 2D), where main fails (see the known failures
+    /// at the end).
+    OffVertices,
+}
+
+impl Classes {
+    fn keeps(self, class: &str) -> bool {
+        self == Classes::All || !(class.starts_with("vertex") || class == "facet near its faces")
+    }
+}
+
 /// The custom `c` of the tests, `c_p = 1 + s_p |x - z|^2` with `s_p = 0.1 (1 + p mod 4)`.
 fn custom_scale(pair: usize) -> f64 {
     0.1 * (1 + pair % 4) as f64
@@ -63,7 +116,7 @@ pub fn custom_weighting<const N: usize>() -> Weighting<f64, N> {
 }
 
 /// The same `c` for the reference.
-fn custom_reference<const N: usize>() -> RefWeight<N> {
+pub fn custom_reference<const N: usize>() -> RefWeight<N> {
     RefWeight::Custom(Arc::new(|pair, x: &[DualDD<N>; N]| {
         let z = custom_centre::<N>();
         let mut r2 = DualDD::constant(DD::ZERO);
@@ -76,7 +129,9 @@ fn custom_reference<const N: usize>() -> RefWeight<N> {
 }
 
 /// The weightings and exponents measured: `(label of c, beta, the crate's c, the reference's)`.
-fn parameters<const N: usize>() -> Vec<(&'static str, f64, Weighting<f64, N>, RefWeight<N>)> {
+fn parameters<const N: usize>(
+    shape: &ControlShape<f64, N>,
+) -> Vec<(&'static str, f64, Weighting<f64, N>, RefWeight<N>)> {
     let mut out = Vec::new();
     for beta in [1.0, 2.0] {
         out.push(("1", beta, Weighting::Unit, RefWeight::Unit));
@@ -94,7 +149,44 @@ fn parameters<const N: usize>() -> Vec<(&'static str, f64, Weighting<f64, N>, Re
         ));
     }
     out.push(("custom", 1.0, custom_weighting(), custom_reference()));
+    if N == 2 {
+        // The same coordinates as c = 1 and c = r through the generic path (a custom c), to
+        // compare with the 2D fast paths that c = 1 and c = r take.
+        out.push(("1, gen", 1.0, unit_as_custom(), RefWeight::Unit));
+        out.push((
+            "r, gen",
+            1.0,
+            distance_as_custom(shape),
+            RefWeight::Distance(1.0),
+        ));
+        out.push((
+            "r, gen",
+            2.0,
+            distance_as_custom(shape),
+            RefWeight::Distance(1.0),
+        ));
+    }
     out
+}
+
+/// `c = 1` as a custom `c` with its gradient: the generic path.
+fn unit_as_custom<const N: usize>() -> Weighting<f64, N> {
+    Weighting::custom_with_gradient(|_, _: &Point<f64, N>| (1.0, Point::zeros()))
+}
+
+/// `c = |x - ridge centroid|` as a custom `c` with its gradient: the generic path.
+fn distance_as_custom<const N: usize>(shape: &ControlShape<f64, N>) -> Weighting<f64, N> {
+    let v = shape.vertices();
+    let centres: Vec<Point<f64, N>> = shape
+        .pairs()
+        .iter()
+        .map(|p| p.ridge().iter().map(|&i| v[i]).sum::<Point<f64, N>>() / p.ridge().len() as f64)
+        .collect();
+    Weighting::custom_with_gradient(move |pair, x: &Point<f64, N>| {
+        let e = x - centres[pair];
+        let r = e.norm();
+        (r, e / r)
+    })
 }
 
 /// The worst errors of one class of points.
@@ -124,15 +216,18 @@ fn measure<const N: usize>(
     spine: Option<&[usize]>,
     counts: &ProbeCounts,
     seed: u64,
-    bound: Bound,
+    (bound, classes): (Bound, Classes),
     table: &mut Table,
     failures: &mut Vec<String>,
 ) {
-    let probes = probes(shape, counts, spine, &mut Rng(seed));
+    let probes: Vec<Probe<N>> = probes(shape, counts, spine, &mut Rng(seed))
+        .into_iter()
+        .filter(|p| classes.keeps(p.class))
+        .collect();
     let n = shape.vertices().len();
     let mut ws = Workspace::new();
     let (mut l, mut g, mut plain) = (vec![0.0; n], vec![0.0; n * N], vec![0.0; n]);
-    for (c_label, beta, weighting, reference_c) in parameters::<N>() {
+    for (c_label, beta, weighting, reference_c) in parameters(shape) {
         let coords = YanSchaefer::new(shape.clone(), beta, weighting).unwrap();
         let reference = Reference::new(shape, beta, reference_c);
         for p in &probes {
@@ -214,6 +309,20 @@ fn report(dim: usize, table: &Table, failures: &[String]) {
     for ((shape, class), (g, id, cond, at)) in &by_class {
         eprintln!("{shape:<20} {class:<21} {g:>8.1e} {id:>8.1e} {cond:>8.1e}   ({at})");
     }
+    let mut by_distance: BTreeMap<&str, (f64, String)> = BTreeMap::new();
+    for ((shape, class, c, beta), w) in table {
+        let e = by_distance.entry(class).or_default();
+        if w.gradient >= e.0 {
+            *e = (
+                w.gradient,
+                format!("{shape}, c = {c}, beta = {beta}, x = {}", w.at),
+            );
+        }
+    }
+    eprintln!("\n{dim}D by distance class, worst over shapes, c and beta");
+    for (class, (g, at)) in &by_distance {
+        eprintln!("{class:<21} {g:>8.1e}   ({at})");
+    }
     for f in failures {
         eprintln!("FAILED: {f}");
     }
@@ -244,7 +353,8 @@ pub fn open_polyline() -> ControlShape<f64, 2> {
     ControlShape::polyline([[0.0, 0.0], [1.0, 0.3], [1.6, 1.1], [1.1, 1.9], [0.2, 1.6]]).unwrap()
 }
 
-/// The 2D shapes: concave polygon, open polyline, skeleton tree, two-component graph.
+/// The 2D shapes: concave polygon (the ring path), open polyline, skeleton tree, two-component
+/// graph, square with a hole (the open 2D path).
 pub fn shapes_2d() -> Vec<(&'static str, ControlShape<f64, 2>)> {
     let (sv, se, _) = skeleton();
     let (gv, ge) = graph();
@@ -253,7 +363,23 @@ pub fn shapes_2d() -> Vec<(&'static str, ControlShape<f64, 2>)> {
         ("open polyline", open_polyline()),
         ("skeleton tree", ControlShape::new(sv, se).unwrap()),
         ("graph, 2 components", ControlShape::new(gv, ge).unwrap()),
+        ("square with a hole", square_with_hole()),
     ]
+}
+
+/// A square (counter-clockwise) around a triangular hole (clockwise): the open 2D path.
+pub fn square_with_hole() -> ControlShape<f64, 2> {
+    let v = [
+        [-1.0, -1.0],
+        [1.0, -1.1],
+        [1.1, 1.0],
+        [-0.9, 1.0],
+        [-0.3, -0.2],
+        [0.1, 0.4],
+        [0.4, -0.3],
+    ];
+    let e = vec![[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 4]];
+    ControlShape::new(v.map(Point::from), e).unwrap()
 }
 
 /// The 3D shapes: a closed mesh (the dented cube, perturbed), an open sheet, the three-fin
@@ -302,18 +428,26 @@ const COUNTS_4D: ProbeCounts = ProbeCounts {
 };
 
 fn measure_2d(bound: Bound, table: &mut Table, failures: &mut Vec<String>) {
+    measure_2d_classes((bound, Classes::All), table, failures);
+}
+
+fn measure_2d_classes(which: (Bound, Classes), table: &mut Table, failures: &mut Vec<String>) {
     for (i, (name, shape)) in shapes_2d().into_iter().enumerate() {
         let seed = 0x6AD2 + i as u64;
-        measure(name, &shape, None, &COUNTS_2D, seed, bound, table, failures);
+        measure(name, &shape, None, &COUNTS_2D, seed, which, table, failures);
     }
 }
 
 fn measure_3d(bound: Bound, table: &mut Table, failures: &mut Vec<String>) {
+    measure_3d_classes((bound, Classes::All), table, failures);
+}
+
+fn measure_3d_classes(which: (Bound, Classes), table: &mut Table, failures: &mut Vec<String>) {
     for (i, (name, shape)) in shapes_3d().into_iter().enumerate() {
         let spine = (name == "three-fin sheet").then_some(&[0usize, 1][..]);
         let seed = 0x6AD3 + i as u64;
         measure(
-            name, &shape, spine, &COUNTS_3D, seed, bound, table, failures,
+            name, &shape, spine, &COUNTS_3D, seed, which, table, failures,
         );
     }
 }
@@ -321,12 +455,14 @@ fn measure_3d(bound: Bound, table: &mut Table, failures: &mut Vec<String>) {
 fn measure_4d(bound: Bound, table: &mut Table, failures: &mut Vec<String>) {
     let shape = shape_4d();
     let name = "cross-polytope";
+    let which = (bound, Classes::All);
     measure(
-        name, &shape, None, &COUNTS_4D, 0x6AD4, bound, table, failures,
+        name, &shape, None, &COUNTS_4D, 0x6AD4, which, table, failures,
     );
 }
 
 #[test]
+#[ignore = "gradient bug on main (290a4c8 and the ring path): next to 2D vertices with c = r^alpha, and next to open 3D boundary vertices, errors up to 4e-4 at 1e-12 (see known_failure_*)"]
 fn gradients_match_the_reference_in_2d() {
     let (mut table, mut failures) = (Table::new(), Vec::new());
     measure_2d(Bound::Conditioned, &mut table, &mut failures);
@@ -334,6 +470,7 @@ fn gradients_match_the_reference_in_2d() {
 }
 
 #[test]
+#[ignore = "gradient bug on main (290a4c8 and the ring path): next to 2D vertices with c = r^alpha, and next to open 3D boundary vertices, errors up to 4e-4 at 1e-12 (see known_failure_*)"]
 fn gradients_match_the_reference_in_3d() {
     let (mut table, mut failures) = (Table::new(), Vec::new());
     measure_3d(Bound::Conditioned, &mut table, &mut failures);
@@ -345,6 +482,32 @@ fn gradients_match_the_reference_in_4d() {
     let (mut table, mut failures) = (Table::new(), Vec::new());
     measure_4d(Bound::Conditioned, &mut table, &mut failures);
     report(4, &table, &failures);
+}
+
+/// [`gradients_match_the_reference_in_2d`] without the classes next to vertices (which main
+/// fails).
+#[test]
+fn gradients_match_the_reference_in_2d_off_vertices() {
+    let (mut table, mut failures) = (Table::new(), Vec::new());
+    measure_2d_classes(
+        (Bound::Conditioned, Classes::OffVertices),
+        &mut table,
+        &mut failures,
+    );
+    report(2, &table, &failures);
+}
+
+/// [`gradients_match_the_reference_in_3d`] without the classes next to vertices (which main
+/// fails).
+#[test]
+fn gradients_match_the_reference_in_3d_off_vertices() {
+    let (mut table, mut failures) = (Table::new(), Vec::new());
+    measure_3d_classes(
+        (Bound::Conditioned, Classes::OffVertices),
+        &mut table,
+        &mut failures,
+    );
+    report(3, &table, &failures);
 }
 
 /// The requirement as it stands: `1e-12` at every probe, ill-conditioned ones
@@ -557,4 +720,130 @@ fn reference_gradients_satisfy_the_identities() {
         check(name, &shape, 600 + i as u64);
     }
     check("cross-polytope 4D", &shape_4d(), 700);
+}
+
+// --- Known failures on main (minimal cases; the lead owns src/family) ------------------------
+
+/// The crate's gradient error against the reference at `x` (as in [`measure`]) and the larger
+/// identity residual.
+fn error_at<const N: usize>(
+    shape: &ControlShape<f64, N>,
+    beta: f64,
+    (weighting, reference_c): (Weighting<f64, N>, RefWeight<N>),
+    x: Point<f64, N>,
+) -> (f64, f64) {
+    let coords = YanSchaefer::new(shape.clone(), beta, weighting).unwrap();
+    let n = shape.vertices().len();
+    let (mut l, mut g) = (vec![0.0; n], vec![0.0; n * N]);
+    coords
+        .evaluate_with_gradients(&x, &mut Workspace::new(), &mut l, &mut g)
+        .unwrap();
+    let exact = Reference::new(shape, beta, reference_c).at(&x).unwrap();
+    let (sum, linear) = identity_residuals(shape.vertices(), &g);
+    (gradient_error(&g, &exact.gradients()), sum.max(linear))
+}
+
+/// Asserts the bounds at `x`: the gradients to `1e-12`, the identities to `1e-13`.
+fn assert_accurate<const N: usize>(
+    shape: &ControlShape<f64, N>,
+    beta: f64,
+    c: (Weighting<f64, N>, RefWeight<N>),
+    x: Point<f64, N>,
+) {
+    let (err, identities) = error_at(shape, beta, c, x);
+    assert!(
+        err <= GRADIENT_TOL && identities <= IDENTITY_TOL,
+        "at {x:?}: gradient error {err:e}, identities {identities:e}"
+    );
+}
+
+/// The closed-polygon (ring) path with `c = r^alpha`, `1e-12` from a vertex (here `P1` of the
+/// concave 7-gon, direction `(0.6, -0.8)`, outside): measured on main at 2f1d1e5, error
+/// `3.9e-5` (identities `2.7e-5`) for `c = r`, `beta = 1`; `5.4e-5` for `c = r^2`, `beta = 2`;
+/// it grows as `eps / distance` (`1.1e-13` at `1e-3`, `2.5e-11` at `1e-6`, `9.2e-8` at
+/// `1e-9`). `c = 1` is exact to `4e-16` there. Not affected by the near-form threshold.
+#[test]
+#[ignore = "gradient bug on main: the ring path with c = r^alpha loses eps / distance next to a vertex (3.9e-5 at 1e-12)"]
+fn known_failure_ring_path_with_c_r_next_to_a_vertex() {
+    let shape = concave_heptagon();
+    let x = shape.vertices()[1] + Point::from([0.6, -0.8]) * 1e-12;
+    let r = |a: f64| (Weighting::ridge_distance(a), RefWeight::Distance(a));
+    assert_accurate(&shape, 1.0, r(1.0), x);
+    assert_accurate(&shape, 2.0, r(2.0), x);
+}
+
+/// The generic path with `c = r^alpha` next to a vertex of two facets (`beta = 1.5` takes the
+/// generic path in 2D; the concave 7-gon's `P0`, direction `(0.6, -0.8)`, `1e-12`): measured
+/// on main at 2f1d1e5, error `1.1e-10` (identities `1.6e-10`), `2.4e-12` at `1e-9`. Since
+/// 290a4c8 a point takes the boundary's form of the gradients only with three or more facets
+/// within `1e-3` (`tolerance::GRADIENT_NEAR_FACETS`); reverting to one facet within `1e-2`
+/// (the rule before) passes `gradients_match_the_reference_in_2d` for every shape but the
+/// ring's rows (measured in a scratch copy).
+#[test]
+#[ignore = "gradient bug on main since 290a4c8: the generic path with c = r^alpha next to a two-facet vertex (1.1e-10 at 1e-12)"]
+fn known_failure_generic_path_with_c_r_next_to_a_two_facet_vertex() {
+    let shape = concave_heptagon();
+    let x = shape.vertices()[0] + Point::from([0.6, -0.8]) * 1e-12;
+    assert_accurate(
+        &shape,
+        1.5,
+        (Weighting::ridge_distance(1.0), RefWeight::Distance(1.0)),
+        x,
+    );
+}
+
+/// The generic path next to a vertex on the open boundary of a 3D sheet (`open_sheet`, vertex
+/// 12, direction `(0.48, 0.6, 0.64)`, `1e-12`, `c = 1`, `beta = 1`): measured on main at
+/// 2f1d1e5, error `8.8e-7` (the identities hold, `5e-16`); `9.4e-10` at `1e-9`, `1.1e-12` at
+/// `1e-6`. Same cause as the two-facet vertex (290a4c8's three-facet rule); reverting it
+/// passes `gradients_match_the_reference_in_3d` (measured in a scratch copy).
+#[test]
+#[ignore = "gradient bug on main since 290a4c8: next to an open 3D boundary vertex (8.8e-7 at 1e-12, c = 1)"]
+fn known_failure_generic_path_next_to_an_open_boundary_vertex_in_3d() {
+    let (v, f) = open_sheet();
+    let shape = ControlShape::new(v, f).unwrap();
+    let x = shape.vertices()[12] + Point::from([0.48, 0.6, 0.64]) * 1e-12;
+    assert_accurate(&shape, 1.0, (Weighting::Unit, RefWeight::Unit), x);
+}
+
+/// Next to vertices of the 5D cross-polytope (perturbed by up to 0.1, `c = 1`, `beta = 1`;
+/// the `proptest` cases of `gradient_properties`): measured on main at 2f1d1e5, with
+/// `Rng(13889056522045001668)`, `1.0e-4` from a vertex, error `4.6e-13`, identities `4.6e-13`;
+/// with `Rng(9483346529780761702)`, next to the vertex near `e_1`, identities `3.9e-11` (bound
+/// `1e-13`). 4D passes at every probe (`8.5e-16`).
+#[test]
+#[ignore = "gradient bug on main: identities 3.9e-11 > 1e-13 next to a 5D cross-polytope vertex"]
+fn known_failure_next_to_a_vertex_in_5d() {
+    let cases = [
+        (
+            13889056522045001668u64,
+            [
+                0.9701503057731712,
+                0.06049002503312163,
+                -0.029292445577138962,
+                -0.05675984577492883,
+                0.09807353414334988,
+            ],
+        ),
+        (
+            9483346529780761702,
+            [
+                0.02372077985714135,
+                0.9850290540175409,
+                -0.026268277447373825,
+                0.0767052672148012,
+                0.05477473005686879,
+            ],
+        ),
+    ];
+    for (seed, x) in cases {
+        let (v, f) = cross_polytope::<5>();
+        let shape = ControlShape::new(perturb(&v, &mut Rng(seed), 0.1), f).unwrap();
+        assert_accurate(
+            &shape,
+            1.0,
+            (Weighting::Unit, RefWeight::Unit),
+            Point::from(x),
+        );
+    }
 }

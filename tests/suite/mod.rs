@@ -16,6 +16,7 @@ mod deform;
 mod errors;
 mod fuzz_constructors;
 mod gradient_accuracy;
+mod gradient_properties;
 mod gradients;
 mod identities;
 mod invariance;
