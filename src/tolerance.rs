@@ -38,6 +38,20 @@ pub(crate) fn gradient_near<T: Real>() -> T {
     cast::<T>(1e-3)
 }
 
+/// `1e-6` (a value of `d`, in units of the shape's size): where some facet's `d` is at most
+/// this, the family measures every height and in-plane distance from the vertex of its facet,
+/// face or ridge nearest to the point (`YanSchaefer::per_point_local`) instead of from a fixed
+/// vertex. Each is the same linear function from any vertex, but rounded to about `eps` times
+/// the distance to the vertex it is measured from: from a far one, a point `1e-20` from a vertex
+/// gets `d` of about `eps` for its facets (and, next to a ridge, heights inconsistent with the
+/// ridge distances, whose quotient `h^2 / (rho + u)` then blows up). Fixed vertices keep full
+/// accuracy beyond about `eps` from every ridge; the threshold is far above that, and far
+/// below the distances of nearly every query (the block kernels hand such points back).
+#[inline]
+pub(crate) fn local_origins<T: Real>() -> T {
+    cast::<T>(1e-6)
+}
+
 /// How many facets must be near (see [`gradient_near`]) for the boundary's form.
 pub(crate) const GRADIENT_NEAR_FACETS: usize = 3;
 
@@ -106,6 +120,26 @@ pub(crate) fn on_plane<T: Real>() -> T {
 #[inline]
 pub(crate) fn planar_underflow<T: Real>() -> T {
     (T::one() / largest_finite::<T>()).sqrt()
+}
+
+/// `sqrt(largest finite) / 16` (in units of the shape's size): the distance up to which the
+/// family evaluates a point as it is (every square, product of two distances and sum of three
+/// of them then stays finite). The 2D fast paths hand farther points (scaled coordinates
+/// beyond this) to the generic path, which measures them in a unit of about their distance
+/// (`YanSchaefer::far_factor`).
+#[inline]
+pub(crate) fn reach<T: Real>() -> T {
+    largest_finite::<T>().sqrt() / cast::<T>(16.0)
+}
+
+/// `planar_underflow / eps`: the 2D fast paths take a shape only if every segment is at least
+/// this long (in units of the shape's size), so that the squares of its lengths and of the
+/// distances at which a point is still off the segment are normal numbers; a shape with
+/// shorter segments (whose vertices span more than about `1e138` in `f64`) takes the generic
+/// path.
+#[inline]
+pub(crate) fn planar_shortest_segment<T: Real>() -> T {
+    planar_underflow::<T>() / T::default_epsilon()
 }
 
 /// `64`: integer exponents `beta` up to this are raised by `powi` (repeated multiplication,

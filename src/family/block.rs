@@ -36,10 +36,13 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
             return ALL_LANES;
         }
         let (mut s, acc) = self.point_data(scratch);
-        // A lane at a vertex or on a facet is evaluated alone.
+        // A lane at a vertex, on a facet or next to one (where the one-point path measures
+        // from the nearest vertices) is evaluated alone.
         let coords = std::array::from_fn(|c| Lanes(x.map(|p| p[c])));
-        let (at_vertex, dmin) = self.per_point(coords, &mut s);
-        let redo = redo | (at_vertex | dmin.le(Lanes::splat(self.on_facet))).bits();
+        let (at_vertex, dmin) = self.per_point(coords, &mut s, T::one());
+        let redo = redo
+            | self.far_lanes(x)
+            | (at_vertex | dmin.le(Lanes::splat(self.local_origins))).bits();
         if redo == ALL_LANES {
             return redo;
         }
@@ -97,6 +100,15 @@ impl<T: Real, const N: usize> PairWeights<T, N, Lanes<T>> for BlockWeights<'_, T
 }
 
 impl<T: Real, const N: usize> YanSchaefer<T, N> {
+    /// The lanes (a bit mask) whose points the one-point path measures in a unit other than
+    /// the shape's size ([`Self::far_factor`]).
+    #[inline(always)]
+    pub(super) fn far_lanes(&self, x: &[Point<T, N>; LANES]) -> u32 {
+        x.iter().enumerate().fold(0, |m, (i, p)| {
+            m | (u32::from(self.far_factor(p) != Ok(T::one())) << i)
+        })
+    }
+
     /// The user's `c` of the shape's pair `pair` at each lane's point, and the lanes where it is
     /// not finite and positive (evaluated alone, to report the error). Kept out of line: it
     /// calls the user's function once per lane, and the kernel's hot loops stay small.

@@ -28,15 +28,18 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
     /// Fills the per-point quantities and returns where the point is: at a vertex of an
     /// active facet (hit exactly), on the active facet with the smallest `d` (if that `d` is at
     /// most the on-facet tolerance; the index is into the active facets), or off the boundary.
-    fn prepare(&self, x: &Point<T, N>, s: &mut PointData<'_, T, N>) -> Location {
-        let (at_vertex, dmin) = self.per_point(coords(x), s);
+    fn prepare(&self, x: &Point<T, N>, s: &mut PointData<'_, T, N>, far: T) -> Location {
+        let (at_vertex, mut dmin) = self.per_point(coords(x), s, far);
         if at_vertex {
             let zero = |v: usize| s.diffs[v].iter().all(|c| *c == T::zero());
             if let Some(&v) = self.geometry.boundary_vertices.iter().find(|&&v| zero(v)) {
                 return Location::Vertex(v);
             }
         }
-        if dmin <= self.on_facet {
+        if dmin <= self.local_origins * far {
+            dmin = self.per_point_local(coords(x), s, far, |v| v);
+        }
+        if dmin <= self.on_facet * far {
             // The first facet with the smallest d.
             if let Some(f) = s.d.iter().position(|d| *d == dmin) {
                 return Location::Facet(f);
@@ -45,13 +48,27 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         Location::Off
     }
 
-    /// Barycentric coordinates of `x` in an active facet, from the in-plane face distances.
+    /// Barycentric coordinates of `x` in an active facet, from the in-plane face distances
+    /// (each measured from the face's vertex nearest to `x`, so they keep their digits next to
+    /// a vertex).
     fn facet_coordinates(&self, fi: usize, s: &PointData<'_, T, N>, out: &mut [T]) {
         let f = &self.geometry.facets[fi];
+        let r2 = |v: usize| s.diffs[v].iter().fold(T::zero(), |a, c| a + *c * *c);
         let mut total = T::zero();
         let mut vals = [T::zero(); N];
-        for (val, face) in vals.iter_mut().zip(&f.faces) {
-            let d = &s.diffs[face.reference];
+        for (i, (val, face)) in vals.iter_mut().zip(&f.faces).enumerate() {
+            let reference = f
+                .vertices
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != i)
+                .map(|(_, &v)| (v, r2(v)))
+                .fold(None, |best: Option<(usize, T)>, (v, r)| match best {
+                    Some((_, b)) if b <= r => best,
+                    _ => Some((v, r)),
+                })
+                .map_or(face.reference, |(v, _)| v);
+            let d = &s.diffs[reference];
             *val = face.k
                 * face
                     .inward
@@ -87,7 +104,9 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         Ok(())
     }
 
-    fn normalize(out: &mut [T], total: T) -> bool {
+    /// `out[v] = w_v / W`, in units of the shape's size (the sums were taken in units `far`
+    /// times it); whether `W > 0` and everything is finite.
+    fn normalize(out: &mut [T], total: T, far: T) -> bool {
         if total <= T::zero() || !total.is_finite() {
             return false;
         }
@@ -95,6 +114,9 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         let mut ok = true;
         for o in out.iter_mut() {
             *o *= inv;
+            if far != T::one() {
+                *o /= far;
+            }
             ok &= o.is_finite();
         }
         ok
@@ -120,8 +142,9 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         out: &mut [T],
     ) -> Result<(), EvalError> {
         let (_, scalars) = workspace.buffers(0, self.scratch_len());
+        let far = self.far_factor(x)?;
         let (mut s, weights) = self.point_data(scalars);
-        let location = self.prepare(x, &mut s);
+        let location = self.prepare(x, &mut s, far);
         if self.boundary(location, &s, out) {
             return Ok(());
         }
@@ -137,7 +160,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             ))
         })?;
         let total = self.sweep(&s, &mut &*weights, out);
-        if Self::normalize(out, total) {
+        if Self::normalize(out, total, far) {
             return Ok(());
         }
         // Extreme range: recompute the weights in the log domain.
@@ -150,7 +173,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             .fold(-largest_finite::<T>(), |m, l| m.max(*l));
         weights.iter_mut().for_each(|l| *l = (*l - lmax).exp());
         let total = self.sweep(&s, &mut &*weights, out);
-        if Self::normalize(out, total) {
+        if Self::normalize(out, total, far) {
             Ok(())
         } else {
             Err(EvalError::OutOfRange)
@@ -166,7 +189,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
     ) -> Result<T, EvalError> {
         let (_, scalars) = workspace.buffers(0, self.scratch_len());
         let (mut s, weights) = self.point_data(scalars);
-        let location = match self.prepare(x, &mut s) {
+        let location = match self.prepare(x, &mut s, T::one()) {
             Location::Facet(f) => Location::Facet(self.geometry.facets[f].source),
             other => other,
         };

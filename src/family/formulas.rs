@@ -5,7 +5,7 @@
 //! - per ridge, the distance to its affine hull `rho = |(s1, s2)|`, `s_k = across_k . D_origin`,
 //!   and (for `c = r^alpha`) the distance to its centre;
 //! - per facet, its height `h = normal . D_0` and
-//!   `d = sum_i k_i (rho_i - u_i)` with `rho_i - u_i = h^2 / (rho_i + u_i)` when `u_i > 0`
+//!   `d = sum_i k_i (rho_i - u_i)` with `rho_i - u_i = h^2 / (rho_i + u_i)` (at most `rho_i`) when `u_i > 0`
 //!   (`u_i = inward_i . D_ref`): the cancellation-free form of Eq. 4/12;
 //! - per pair, `omega = c (q* / (d1 d2))^beta` rescaled by the smallest product `q*`, and its
 //!   contributions `omega V^j` (apexes from facet heights, ridge vertices from cofactors) and
@@ -39,19 +39,21 @@ pub(crate) fn ridge_distance<T: Real, V: Num<Scalar = T>, const N: usize>(
 }
 
 /// The distance from `X` to the ridge's centre, from `D = X - P_origin` and the distance `rho`
-/// to its hull (the same in 2D, where a ridge is a vertex).
+/// to its hull (the same in 2D, where a ridge is a vertex), all in units `far` times the
+/// shape's size (see [`YanSchaefer::far_factor`](super::YanSchaefer)).
 #[inline(always)]
 pub(crate) fn centre_distance<T: Real, V: Num<Scalar = T>, const N: usize>(
     ridge: &Ridge<T, N>,
     d: &[V; N],
     rho: V,
+    far: T,
 ) -> V {
     if N == 2 {
         return rho;
     }
     let mut s = V::zero();
     for (c, dc) in d.iter().enumerate() {
-        let e = *dc - V::splat(ridge.centre_offset[c]);
+        let e = *dc - V::splat(ridge.centre_offset[c] * far);
         s = s + e * e;
     }
     s.sqrt()
@@ -70,8 +72,10 @@ pub(crate) fn facet_height_and_d<'a, T: Real, V: Num<Scalar = T> + 'a, const N: 
     for face in &facet.faces {
         let u = dot(&face.inward, diff(face.reference));
         let r = rho(face.ridge);
-        // h (h / (rho + u)), not h^2 / (rho + u): h^2 underflows long before d does.
-        let g = V::select(u.gt(V::zero()), h * (h / (r + u)), r - u);
+        // h (h / (rho + u)), not h^2 / (rho + u): h^2 underflows long before d does. It equals
+        // rho - u <= rho; the min keeps it so where h, rounded from a far vertex, exceeds a
+        // tiny rho (within eps of the ridge), so that d stays small next to the ridge.
+        let g = V::select(u.gt(V::zero()), (h * (h / (r + u))).min(r), r - u);
         d = d + g.scale(face.k);
     }
     (h, d)
@@ -112,7 +116,7 @@ pub(crate) fn smallest_product<T: Real, V: Num<Scalar = T>, const N: usize>(
 }
 
 /// The built-in part of `c` for a pair: 1, or `(r / c_ref)^alpha` with `r` the distance to its
-/// ridge's centre. `None` for a user's function (the caller evaluates it).
+/// ridge's centre (exactly 1 where `r = c_ref`, also where both are 0). `None` for a user's function (the caller evaluates it).
 #[inline(always)]
 pub(crate) fn builtin_c<T: Real, V: Num<Scalar = T>, const N: usize>(
     c: &PairC<T, N>,
@@ -121,7 +125,10 @@ pub(crate) fn builtin_c<T: Real, V: Num<Scalar = T>, const N: usize>(
 ) -> Option<V> {
     match c {
         PairC::Unit => Some(V::one()),
-        PairC::Distance(power) => Some(power.apply(centre / c_ref)),
+        // (At the centre of every pair's ridge, c_ref = 0 and all the c are equal: 1.)
+        PairC::Distance(power) => {
+            Some(power.apply(V::select(centre.eq(c_ref), V::one(), centre / c_ref)))
+        }
         PairC::Custom(_) | PairC::CustomWithGradient(_) => None,
     }
 }

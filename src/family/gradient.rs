@@ -59,8 +59,10 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             PairC::Distance(power) => {
                 let r = s.centre[p.ridge];
                 let alpha = V::splat(power.value());
-                let scale = alpha / r.v;
-                (power.apply(r.v / c_ref), r.g.map(|g| scale * g))
+                // (At the ridge's centre itself, grad log c is not defined: 0.)
+                let scale = V::select(r.v.eq(V::zero()), V::zero(), alpha / r.v);
+                let c = builtin_c(&self.c, r.v, c_ref).unwrap_or(V::one());
+                (c, r.g.map(|g| scale * g))
             }
             PairC::Custom(_) | PairC::CustomWithGradient(_) => {
                 let (c, grad) = custom(p.source);
@@ -81,13 +83,14 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         x: [V; N],
         scratch: &mut [Dual<V, N>],
         scaling: Scaling<V>,
+        far: T,
         custom: impl FnMut(usize) -> (V, [V; N]),
     ) -> (V::Mask, Dual<V, N>) {
         let (mut s, rest) = self.point_data(scratch);
         let (weights, acc) = rest.split_at_mut(self.geometry.pairs.len());
         let xd: [Dual<V, N>; N] = std::array::from_fn(|c| Dual::variable(x[c], c));
-        let (at_vertex, dmin) = self.per_point(xd, &mut s);
-        let snap = at_vertex | dmin.v.le(V::splat(self.on_facet));
+        let (at_vertex, dmin) = self.per_point(xd, &mut s, far);
+        let snap = at_vertex | dmin.v.le(V::splat(self.on_facet * far));
         self.gradient_weights(&s, weights, scaling, custom);
         let total = self.sweep(&s, &mut &*weights, acc);
         (snap, total)
@@ -144,8 +147,9 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
     pub(super) fn needs_near_form<V: Num<Scalar = T>>(
         &self,
         s: &PointData<'_, Dual<V, N>, N>,
+        far: T,
     ) -> V::Mask {
-        let near = V::splat(tolerance::gradient_near::<T>());
+        let near = V::splat(tolerance::gradient_near::<T>() * far);
         let count = s.d.iter().fold(V::zero(), |c, d| {
             c + V::select(d.v.le(near), V::one(), V::zero())
         });
@@ -184,34 +188,37 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         if matches!(self.c, PairC::Custom(_)) {
             return Err(EvalError::MissingWeightGradient);
         }
+        let far = self.far_factor(x)?;
         let scratch = workspace.duals(self.gradient_data_len());
         let mut error = None;
         let custom = |pair: usize| self.custom_gradient(pair, x, &mut error);
-        let (snap, total) = self.gradient_pass(x.data.0[0], scratch, Scaling::Rescaled, custom);
+        let (snap, total) =
+            self.gradient_pass(x.data.0[0], scratch, Scaling::Rescaled, far, custom);
         if let Some(e) = error {
             return Err(e);
         }
         let pairs = self.geometry.pairs.len();
         let (s, rest) = self.point_data(scratch);
-        if snap || self.needs_near_form(&s) {
+        let dmin = s.d.iter().fold(largest_finite::<T>(), |m, d| m.min(d.v));
+        if snap || dmin <= self.local_origins * far || self.needs_near_form(&s, far) {
             return self.gradients_near_point(x, workspace, out, gradients);
         }
         let acc = &rest[pairs..];
-        let values_ok = normalize_values(acc, total, out);
-        if values_ok && normalize_gradients(acc, total, gradients) {
+        let values_ok = normalize_values(acc, total, out, far);
+        if values_ok && normalize_gradients(acc, total, gradients, far) {
             return Ok(());
         }
         // Extreme range: the weights in the log domain (the values too, if the rescaled ones
         // were out of range, as the value path does).
         let lmax = self.largest_log_weight(&s, x);
         let custom = |pair: usize| self.custom_gradient(pair, x, &mut None);
-        let (_, total) = self.gradient_pass(x.data.0[0], scratch, Scaling::Log(lmax), custom);
+        let (_, total) = self.gradient_pass(x.data.0[0], scratch, Scaling::Log(lmax), far, custom);
         let (_, rest) = self.point_data(scratch);
         let acc = &rest[pairs..];
-        if !values_ok && !normalize_values(acc, total, out) {
+        if !values_ok && !normalize_values(acc, total, out, far) {
             return Err(EvalError::OutOfRange);
         }
-        if normalize_gradients(acc, total, gradients) {
+        if normalize_gradients(acc, total, gradients, far) {
             Ok(())
         } else {
             Err(EvalError::OutOfRange)
@@ -235,7 +242,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         let (mut s, rest) = self.point_data(scratch);
         let (weights, acc) = rest.split_at_mut(self.geometry.pairs.len());
         let xd: [Dual<T, N>; N] = std::array::from_fn(|c| Dual::variable(at[c], c));
-        self.per_point_local(xd, &mut s);
+        self.per_point_local(xd, &mut s, T::one(), |d| d.v);
         if let Some(facet) = self.on_boundary_local(&s) {
             return Err(EvalError::OnBoundary { facet });
         }
@@ -257,7 +264,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         // No face common to the near facets (a point between two parts of the shape that
         // share none): the centred form (accurate to about eps / d of the second nearest).
         let total = self.sweep(&s, &mut &*weights, acc);
-        if normalize_gradients(acc, total, gradients) {
+        if normalize_gradients(acc, total, gradients, T::one()) {
             Ok(())
         } else {
             Err(EvalError::OutOfRange)
@@ -311,12 +318,13 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
     }
 }
 
-/// `out[v] = w_v / W` as the value path normalizes; whether `W` and every value are finite
-/// (and `W > 0`).
+/// `out[v] = w_v / W` as the value path normalizes (the sums taken in units `far` times the
+/// shape's size); whether `W` and every value are finite (and `W > 0`).
 fn normalize_values<T: Real, const N: usize>(
     acc: &[Dual<T, N>],
     total: Dual<T, N>,
     out: &mut [T],
+    far: T,
 ) -> bool {
     if total.v <= T::zero() || !total.v.is_finite() {
         return false;
@@ -325,17 +333,21 @@ fn normalize_values<T: Real, const N: usize>(
     let mut ok = true;
     for (o, a) in out.iter_mut().zip(acc) {
         *o = a.v * inv;
+        if far != T::one() {
+            *o /= far;
+        }
         ok &= o.is_finite();
     }
     ok
 }
 
-/// `grad lambda_v = (grad w_v - lambda_v grad W) / W` (with `lambda_v = w_v / W`) into rows
-/// of `gradients`; whether every one is finite.
+/// `grad lambda_v = (grad w_v - lambda_v grad W) / W` (with `lambda_v = w_v / W`, in units
+/// `far` times the shape's size) into rows of `gradients`; whether every one is finite.
 fn normalize_gradients<T: Real, const N: usize>(
     acc: &[Dual<T, N>],
     total: Dual<T, N>,
     gradients: &mut [T],
+    far: T,
 ) -> bool {
     let inv = T::one() / total.v;
     let mut ok = inv.is_finite();
@@ -343,6 +355,9 @@ fn normalize_gradients<T: Real, const N: usize>(
         let l = a.v * inv;
         for (k, g) in row.iter_mut().enumerate() {
             *g = (a.g[k] - l * total.g[k]) * inv;
+            if far != T::one() {
+                *g /= far;
+            }
             ok &= g.is_finite();
         }
     }
@@ -381,13 +396,14 @@ impl<T: Real, const N: usize> GradientKernel<T, N> for YanSchaefer<T, N> {
         let coords = std::array::from_fn(|c| Lanes(x.map(|p| p[c])));
         let mut failed = 0u32;
         let custom = |pair: usize| self.custom_gradient_lanes(pair, x, &mut failed);
-        let (snap, total) = self.gradient_pass(coords, scratch, Scaling::Rescaled, custom);
+        let (snap, total) =
+            self.gradient_pass(coords, scratch, Scaling::Rescaled, T::one(), custom);
         let (s, rest) = self.point_data(scratch);
         let dmin =
             s.d.iter()
                 .fold(Lanes::splat(largest_finite::<T>()), |m, d| m.min(d.v));
         let near = dmin.le(Lanes::splat(tolerance::gradient_near::<T>()));
-        let redo = redo | failed | (snap | near).bits();
+        let redo = redo | failed | self.far_lanes(x) | (snap | near).bits();
         let usable = !LaneMask::from_bits(redo) & total.v.gt(Lanes::zero()) & total.v.is_finite();
         let acc = &rest[self.geometry.pairs.len()..];
         redo | kernel::write_gradient_rows(rows, grads, acc, total, usable)

@@ -18,7 +18,6 @@
 //! `grad lambda_i = sum_p omega_p [u_p (V_p^i - lambda_i Vol_p) + grad V_p^i] / W` with the
 //! centred log-gradients `u_p`.
 
-use super::formulas::{centre_distance, facet_height_and_d, ridge_distance};
 use super::passes::PointData;
 use super::YanSchaefer;
 use crate::dual::Dual;
@@ -36,68 +35,6 @@ struct Reference<T, const N: usize> {
 }
 
 impl<T: Real, const N: usize> YanSchaefer<T, N> {
-    /// [`Self::per_point`] with every height and in-plane distance measured from the vertex of
-    /// its facet, face or ridge nearest to the point (each is the same linear function from any
-    /// of them, but rounded relative to that vertex's distance: from the nearest, it keeps its
-    /// digits next to a vertex). For one point, in duals; returns the smallest `d`.
-    pub(super) fn per_point_local(
-        &self,
-        x: [Dual<T, N>; N],
-        s: &mut PointData<'_, Dual<T, N>, N>,
-    ) -> T {
-        let g = &self.geometry;
-        let inv_scale = self.inv_scale;
-        for (d, v) in s.diffs.iter_mut().zip(self.shape.vertices()) {
-            for (c, dc) in d.iter_mut().enumerate() {
-                *dc = (x[c] - Dual::splat(v[c])).scale(inv_scale);
-            }
-        }
-        let diffs = &*s.diffs;
-        let r2 = |v: usize| diffs[v].iter().fold(T::zero(), |a, c| a + c.v * c.v);
-        let nearest = |vs: &mut dyn Iterator<Item = usize>| {
-            vs.fold(None, |best: Option<(usize, T)>, v| {
-                let r = r2(v);
-                match best {
-                    Some((_, b)) if b <= r => best,
-                    _ => Some((v, r)),
-                }
-            })
-            .map(|(v, _)| v)
-        };
-        for (r, out) in g.ridges.iter().zip(s.rho.iter_mut()) {
-            let base = nearest(&mut r.vertices[..N - 1].iter().copied()).unwrap_or(r.origin);
-            *out = ridge_distance(r, &diffs[base]);
-        }
-        if self.c.distance_power().is_some() {
-            for ((r, out), rh) in g.ridges.iter().zip(s.centre.iter_mut()).zip(s.rho.iter()) {
-                *out = centre_distance(r, &diffs[r.origin], *rh);
-            }
-        }
-        let rho = &*s.rho;
-        let mut dmin = largest_finite::<T>();
-        for ((f, h_out), d_out) in g
-            .facets
-            .iter()
-            .zip(s.heights.iter_mut())
-            .zip(s.d.iter_mut())
-        {
-            let mut local = f.clone();
-            if let Some(v) = nearest(&mut f.vertices.iter().copied()) {
-                local.vertices[0] = v;
-            }
-            for (i, face) in local.faces.iter_mut().enumerate() {
-                let others = f.vertices.iter().enumerate().filter(|(j, _)| *j != i);
-                if let Some(v) = nearest(&mut others.map(|(_, v)| *v)) {
-                    face.reference = v;
-                }
-            }
-            let (h, d) = facet_height_and_d(&local, |v| &diffs[v], |r| rho[r]);
-            (*h_out, *d_out) = (h, d);
-            dmin = dmin.min(d.v);
-        }
-        dmin
-    }
-
     /// Whether the point is on a facet for the gradients (which jump there): exactly at a
     /// vertex, or some facet's `d` at most `16 eps^2` times its distance `r` to the facet's
     /// nearest vertex (at most 1). Measured from that vertex, as [`Self::per_point_local`] does,

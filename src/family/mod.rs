@@ -99,6 +99,9 @@ pub struct YanSchaefer<T: Real, const N: usize> {
     geometry: Geometry<T, N>,
     /// Below this value of `d` (in units of the shape's size) a point is on the facet.
     on_facet: T,
+    /// Below this value of the smallest `d`, the per-point quantities are measured from the
+    /// nearest vertices ([`tolerance::local_origins`]).
+    local_origins: T,
     fast_path: FastPath<T>,
 }
 
@@ -126,7 +129,21 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
                 return Err(ShapeError::InvalidParameter { name: "alpha" });
             }
         }
-        let scale = power_of_two_scale(shape.vertices());
+        // The size of the facets' vertices (a vertex no facet uses does not change the
+        // coordinates, so it must not change the tolerances).
+        let mut used = vec![false; shape.vertices().len()];
+        shape
+            .facets()
+            .iter()
+            .flatten()
+            .for_each(|&v| used[v] = true);
+        let facet_vertices: Vec<Point<T, N>> = shape
+            .vertices()
+            .iter()
+            .zip(&used)
+            .filter_map(|(p, &u)| u.then_some(*p))
+            .collect();
+        let scale = power_of_two_scale(&facet_vertices);
         let inv_scale = T::one() / scale;
         let vertices: Vec<Point<T, N>> = shape.vertices().iter().map(|v| v * inv_scale).collect();
         let geometry = Geometry::new(&shape, &vertices)?;
@@ -140,6 +157,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             inv_scale,
             geometry,
             on_facet: tolerance::on_facet::<T>(),
+            local_origins: tolerance::local_origins::<T>(),
             fast_path: FastPath::Generic,
         };
         coords.fast_path = coords.choose_fast_path();
@@ -161,6 +179,14 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         };
         let params = PlanarParams::new(self.inv_scale, weight, self.on_facet);
         let vertices = self.shape.vertices();
+        let shortest = tolerance::planar_shortest_segment::<T>();
+        let short = self.geometry.facets.iter().any(|f| {
+            let [a, b] = [f.vertices[0], f.vertices[1]].map(|v| vertices[v] * self.inv_scale);
+            (b - a).norm() < shortest
+        });
+        if short {
+            return FastPath::Generic;
+        }
         if let Some(m_sin) = ring_corners(vertices.len(), &self.geometry.pairs) {
             return FastPath::Ring(Ring::new(vertices, params, &m_sin));
         }

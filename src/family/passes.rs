@@ -14,9 +14,10 @@ use super::formulas::{
     smallest_product,
 };
 use super::YanSchaefer;
+use crate::error::EvalError;
 use crate::num::{Mask, Num};
-use crate::tolerance::largest_finite;
-use crate::Real;
+use crate::tolerance::{self, largest_finite};
+use crate::{Point, Real};
 
 /// The per-point quantities of the generic path, for one point or a block of points.
 pub(super) struct PointData<'a, V, const N: usize> {
@@ -61,16 +62,19 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         (data, rest)
     }
 
-    /// Fills `s` for the point `x` (its coordinates, one value of `V` each): returns the mask
-    /// of points exactly at a vertex (any vertex) and the smallest `d` over the active facets.
+    /// Fills `s` for the point `x` (its coordinates, one value of `V` each), in units `far`
+    /// times the shape's size ([`Self::far_factor`]; 1 but for the farthest points): returns
+    /// the mask of points exactly at a vertex (any vertex) and the smallest `d` over the
+    /// active facets.
     #[inline(always)]
     pub(super) fn per_point<V: Num<Scalar = T>>(
         &self,
         x: [V; N],
         s: &mut PointData<'_, V, N>,
+        far: T,
     ) -> (V::Mask, V) {
         let g = &self.geometry;
-        let inv_scale = V::splat(self.inv_scale);
+        let inv_scale = V::splat(self.inv_scale * far);
         let mut at_vertex = V::Mask::splat(false);
         for (d, v) in s.diffs.iter_mut().zip(self.shape.vertices()) {
             let mut zero = V::Mask::splat(true);
@@ -86,7 +90,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         }
         if self.c.distance_power().is_some() {
             for ((r, out), rh) in g.ridges.iter().zip(s.centre.iter_mut()).zip(s.rho.iter()) {
-                *out = centre_distance(r, &diffs[r.origin], *rh);
+                *out = centre_distance(r, &diffs[r.origin], *rh, far);
             }
         }
         let rho = &*s.rho;
@@ -102,6 +106,105 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             dmin = dmin.min(d);
         }
         (at_vertex, dmin)
+    }
+
+    /// [`Self::per_point`] with every height and in-plane distance measured from the vertex of
+    /// its facet, face or ridge nearest to the point (each is the same linear function from any
+    /// of them, but rounded relative to that vertex's distance: from the nearest, it keeps its
+    /// digits next to a vertex; see [`crate::tolerance::local_origins`]). For one point, in scalars
+    /// (`value` the identity) or duals (`value` the value part); returns the smallest `d`.
+    pub(super) fn per_point_local<V: Num<Scalar = T>>(
+        &self,
+        x: [V; N],
+        s: &mut PointData<'_, V, N>,
+        far: T,
+        value: impl Fn(V) -> T,
+    ) -> T {
+        let g = &self.geometry;
+        let inv_scale = V::splat(self.inv_scale * far);
+        for (d, v) in s.diffs.iter_mut().zip(self.shape.vertices()) {
+            for (c, dc) in d.iter_mut().enumerate() {
+                *dc = (x[c] - V::splat(v[c])) * inv_scale;
+            }
+        }
+        let diffs = &*s.diffs;
+        let r2 = |v: usize| {
+            diffs[v].iter().fold(T::zero(), |a, c| {
+                let c = value(*c);
+                a + c * c
+            })
+        };
+        let nearest = |vs: &mut dyn Iterator<Item = usize>| {
+            vs.fold(None, |best: Option<(usize, T)>, v| {
+                let r = r2(v);
+                match best {
+                    Some((_, b)) if b <= r => best,
+                    _ => Some((v, r)),
+                }
+            })
+            .map(|(v, _)| v)
+        };
+        for (r, out) in g.ridges.iter().zip(s.rho.iter_mut()) {
+            let base = nearest(&mut r.vertices[..N - 1].iter().copied()).unwrap_or(r.origin);
+            *out = ridge_distance(r, &diffs[base]);
+        }
+        if self.c.distance_power().is_some() {
+            for ((r, out), rh) in g.ridges.iter().zip(s.centre.iter_mut()).zip(s.rho.iter()) {
+                *out = centre_distance(r, &diffs[r.origin], *rh, far);
+            }
+        }
+        let rho = &*s.rho;
+        let mut dmin = largest_finite::<T>();
+        for ((f, h_out), d_out) in g
+            .facets
+            .iter()
+            .zip(s.heights.iter_mut())
+            .zip(s.d.iter_mut())
+        {
+            let mut local = f.clone();
+            if let Some(v) = nearest(&mut f.vertices.iter().copied()) {
+                local.vertices[0] = v;
+            }
+            for (i, face) in local.faces.iter_mut().enumerate() {
+                let others = f.vertices.iter().enumerate().filter(|(j, _)| *j != i);
+                if let Some(v) = nearest(&mut others.map(|(_, v)| *v)) {
+                    face.reference = v;
+                }
+            }
+            let (h, d) = facet_height_and_d(&local, |v| &diffs[v], |r| rho[r]);
+            (*h_out, *d_out) = (h, d);
+            dmin = dmin.min(value(d));
+        }
+        dmin
+    }
+
+    /// The unit (a power of two, times the shape's size) the per-point quantities of `x` are
+    /// measured in: 1, or for a point so far away (beyond [`tolerance::reach`] sizes) that
+    /// their squares would overflow, about `1 / distance`. Every `V^j` is linear in the vertex
+    /// differences and every weight is scale-free, so the coordinates are the sums in that
+    /// unit divided by it. [`EvalError::OutOfRange`] if the distance is not finite.
+    pub(super) fn far_factor(&self, x: &Point<T, N>) -> Result<T, EvalError> {
+        let Some(&v) = self.geometry.boundary_vertices.first() else {
+            return Ok(T::one());
+        };
+        let p = &self.shape.vertices()[v];
+        let m = x
+            .iter()
+            .zip(p.iter())
+            .fold(T::zero(), |m, (a, b)| m.max((*a - *b).abs()))
+            * self.inv_scale;
+        if m <= tolerance::reach::<T>() {
+            return Ok(T::one());
+        }
+        if !m.is_finite() {
+            return Err(EvalError::OutOfRange);
+        }
+        let two = T::one() + T::one();
+        let mut far = T::one();
+        while m * far > T::one() {
+            far /= two;
+        }
+        Ok(far)
     }
 
     /// The reference distance `c_ref` of the built-in `c = r^alpha` and the smallest product

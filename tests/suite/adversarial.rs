@@ -52,20 +52,9 @@ fn sweep_family_4d_5d() {
     sweep(&[Kind::CrossPolytope4, Kind::Simplex5], &Class::ALL, 80_000);
 }
 
-/// The fin sheets away from the classes that items 1 and 2 of issue 11 break.
+/// Every class on the fin sheets (issue 11, items 1 and 2: `OutOfRange` at the centres of
+/// spines, inexact values next to vertices).
 #[test]
-fn sweep_family_fins_off_ridges() {
-    let classes: Vec<Class> = Class::ALL
-        .into_iter()
-        .filter(|c| !matches!(c, Class::NearVertex | Class::Ridge | Class::NearRidge))
-        .collect();
-    sweep(&[Kind::Fins], &classes, 60_000);
-}
-
-/// Every class on the fin sheets: fails with `OutOfRange` at the centres of spines (item 1)
-/// and inexact values next to vertices (item 2) until the family is fixed.
-#[test]
-#[ignore = "issue 11 items 1-3: family fixes pending"]
 fn sweep_family_fins() {
     sweep(&[Kind::Fins], &Class::ALL, 100_000);
 }
@@ -117,7 +106,6 @@ fn sweep_floater_hormann_kos() {
 /// returned `OutOfRange`. The point is within rounding of the spine, so the coordinates are the
 /// spine's, (1/2, 1/2).
 #[test]
-#[ignore = "issue 11 items 1-3: family fixes pending"]
 fn family_at_the_centre_of_a_spine() {
     for scale in [1.5e-45, 1.0, 1e92] {
         let v: Vec<Point<f64, 3>> = [
@@ -154,7 +142,6 @@ fn family_at_the_centre_of_a_spine() {
 /// its unit coordinate to rounding. The family returned values off by up to 1.4 (at size 1)
 /// or by 1e-16 on every vertex.
 #[test]
-#[ignore = "issue 11 items 1-3: family fixes pending"]
 fn family_next_to_a_vertex_of_a_fin_sheet() {
     let unit: [[f64; 3]; 5] = [
         [0.0, 0.0, -1.0],
@@ -502,7 +489,6 @@ fn finite_or_out_of_range<const N: usize>(c: &YanSchaefer<f64, N>, x: &Point<f64
 /// infinities (1e299 away), where the generic path reports `OutOfRange`. A heptagon whose
 /// vertices but one lie within 1e-10 of each other.
 #[test]
-#[ignore = "issue 11: family fixes pending (2D fast paths far away)"]
 fn family_2d_fast_path_far_beyond_its_range() {
     let v: Vec<Point<f64, 2>> = [
         [1e-10, 0.0],
@@ -538,7 +524,6 @@ fn family_2d_fast_path_far_beyond_its_range() {
 /// Found by fuzzing: exactly at a vertex of a polygon whose vertices span 1e161, the ring
 /// path returned `[NaN, NaN, 0, 0, 0]` (the generic path gives the unit coordinate).
 #[test]
-#[ignore = "issue 11: family fixes pending (2D fast paths at a vertex of a shape spanning 1e161)"]
 fn family_at_a_vertex_of_a_polygon_spanning_1e161() {
     let v: Vec<Point<f64, 2>> = [
         [0.0, 0.0],
@@ -558,7 +543,6 @@ fn family_at_a_vertex_of_a_polygon_spanning_1e161() {
 /// from a vertex no facet uses), so a point 5.5e16 away from a corner of size 2 was taken to
 /// be on a facet, whose coordinates then came out as `[0, 0, inf, 0, -inf, 0]`.
 #[test]
-#[ignore = "issue 11: family fixes pending (on-facet test relative to the whole vertex set)"]
 fn family_far_from_a_corner_with_a_far_unused_vertex() {
     let v: Vec<Point<f64, 2>> = [
         [0.0, 0.0],
@@ -584,4 +568,80 @@ fn family_far_from_a_corner_with_a_far_unused_vertex() {
             "the coordinates at 3e16 sizes are representable"
         );
     }
+}
+
+/// Beyond `1e153` times the size the squares of the distances overflow; the family measures
+/// such points in a unit of about their distance (the coordinates are linear in it). Before,
+/// the generic path returned `OutOfRange` from about `1e154` sizes (and the 2D fast path
+/// wrong values, see above). Polygons (ring path), a polyline (open 2D path), a closed 3D mesh
+/// and a 4D cross-polytope, out to `1e300` sizes: finite values with partition of unity and
+/// linear precision, gradients whose sum is 0, and the far rows of a batch equal to single
+/// points.
+#[test]
+fn family_far_beyond_the_range_of_squares() {
+    fn check<const N: usize>(c: &YanSchaefer<f64, N>, dirs: &[[f64; N]]) {
+        let v = c.shape().vertices();
+        let n = v.len();
+        let mut ws = Workspace::new();
+        let mut points = Vec::new();
+        for t in [1e100, 1e160, 1e200, 1e250, 1e300] {
+            for d in dirs {
+                let x = Point::from(*d) * t;
+                points.push(x);
+                let l = finite_or_out_of_range(c, &x);
+                assert!(
+                    !l.is_empty(),
+                    "t = {t:e}: the coordinates are representable"
+                );
+                let mut out = vec![0.0; n];
+                let mut grads = vec![0.0; n * N];
+                c.evaluate_with_gradients(&x, &mut ws, &mut out, &mut grads)
+                    .unwrap();
+                assert_eq!(out, l, "t = {t:e}: the gradient path's values");
+                let scale = grads.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+                for k in 0..N {
+                    let sum: f64 = (0..n).map(|i| grads[i * N + k]).sum();
+                    assert!(
+                        sum.abs() <= 1e-12 * scale.max(1.0),
+                        "t = {t:e}: sum of gradients {sum:e} (largest {scale:e})"
+                    );
+                }
+            }
+        }
+        let rows = gbc::batch::coordinate_matrix(c, &points).unwrap();
+        for (i, x) in points.iter().enumerate() {
+            assert_eq!(&rows[i * n..(i + 1) * n], &eval(c, *x)[..], "x = {x:?}");
+        }
+    }
+    let dirs2 = [[0.6, -0.8], [-1.0, 0.3], [0.0, 1.0]];
+    let polygon = ControlShape::polygon(gbc::shapes::regular_polygon(7, 1.0)).unwrap();
+    for (beta, w) in [
+        (1.0, Weighting::Unit),
+        (2.0, Weighting::ridge_distance(1.0)),
+        (3.0, Weighting::Unit),
+    ] {
+        check(&YanSchaefer::new(polygon.clone(), beta, w).unwrap(), &dirs2);
+    }
+    let line: Vec<Point<f64, 2>> = gbc::shapes::regular_polygon(6, 1.0);
+    let edges = (0..5).map(|i| [i, i + 1]).collect();
+    check(
+        &YanSchaefer::standard(ControlShape::new(line, edges).unwrap()).unwrap(),
+        &dirs2,
+    );
+    let (v, f) = gbc::shapes::icosphere::<f64>(1);
+    let dirs3 = [[0.6, -0.8, 0.1], [-1.0, 0.3, 0.5]];
+    check(
+        &YanSchaefer::new(
+            ControlShape::new(v, f).unwrap(),
+            2.0,
+            Weighting::ridge_distance(1.0),
+        )
+        .unwrap(),
+        &dirs3,
+    );
+    let (v, f) = gbc::shapes::cross_polytope::<f64, 4>();
+    check(
+        &YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap(),
+        &[[0.6, -0.8, 0.1, 0.3]],
+    );
 }

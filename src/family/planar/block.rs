@@ -26,12 +26,9 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for Planar<T> {
         if N != 2 || scratch.len() != BlockKernel::<T, N>::block_scratch_len(self) {
             return ALL_LANES;
         }
-        let inv_scale = self.params.inv_scale;
-        let xs = Lanes(std::array::from_fn(|i| p[i][0] * inv_scale));
-        let ys = Lanes(std::array::from_fn(|i| p[i][1] * inv_scale));
-        let mut redo = 0u32;
+        let (xs, ys, mut redo) = self.params.scaled_lanes(p);
         for (i, row) in rows.iter().enumerate() {
-            if !xs.0[i].is_finite() || !ys.0[i].is_finite() || row.len() != nv {
+            if row.len() != nv {
                 redo |= 1 << i;
             }
         }

@@ -133,9 +133,8 @@ impl<T: Real, const N: usize> GradientKernel<T, N> for Planar<T> {
         if N != 2 || redo == ALL_LANES || scratch.len() != Planar::gradient_scratch_len(self) {
             return ALL_LANES;
         }
-        let inv = self.params.inv_scale;
-        let xs = Lanes(x.map(|p| p[0] * inv));
-        let ys = Lanes(x.map(|p| p[1] * inv));
+        let (xs, ys, beyond) = self.params.scaled_lanes(x);
+        let redo = redo | beyond;
         let (bail, total) = self.gradient_pass(xs, ys, scratch);
         let redo = redo | bail.bits();
         let acc = &scratch[scratch.len() - n..];

@@ -19,6 +19,7 @@ pub(crate) use formulas::CornerWeight;
 pub(crate) use ring::Ring;
 
 use self::formulas::{corner, offset, segment, CornerData, Offset, WithCornerWeight};
+use crate::lanes::{Lanes, LANES};
 use crate::located::{unit_coordinates, Location};
 use crate::num::{Mask, Num};
 use crate::tolerance;
@@ -34,6 +35,8 @@ pub(crate) struct PlanarParams<T> {
     pub on_facet: T,
     /// Below this total weight the rescaled generic evaluation takes over (underflow).
     pub tiny: T,
+    /// Beyond this scaled coordinate the generic evaluation takes over (overflow).
+    pub reach: T,
 }
 
 impl<T: Real> PlanarParams<T> {
@@ -43,14 +46,30 @@ impl<T: Real> PlanarParams<T> {
             weight,
             on_facet,
             tiny: tolerance::planar_underflow::<T>(),
+            reach: tolerance::reach::<T>(),
         }
     }
 
-    /// The point scaled to unit size, if it stays finite.
+    /// The point scaled to unit size, if it is within the fast paths' reach
+    /// ([`tolerance::reach`]; `None` also for a coordinate that is not finite).
     #[inline(always)]
     fn scaled(&self, x: T, y: T) -> Option<(T, T)> {
         let (xs, ys) = (x * self.inv_scale, y * self.inv_scale);
-        (xs.is_finite() && ys.is_finite()).then_some((xs, ys))
+        (xs.abs() <= self.reach && ys.abs() <= self.reach).then_some((xs, ys))
+    }
+
+    /// The points of a block scaled to unit size, and the lanes (a bit mask) beyond the fast
+    /// paths' reach, as [`Self::scaled`] decides for one point.
+    #[inline(always)]
+    pub(crate) fn scaled_lanes<const N: usize>(
+        &self,
+        x: &[Point<T, N>; LANES],
+    ) -> (Lanes<T>, Lanes<T>, u32) {
+        let xs = Lanes(x.map(|p| p[0] * self.inv_scale));
+        let ys = Lanes(x.map(|p| p[1] * self.inv_scale));
+        let reach = Lanes::splat(self.reach);
+        let within = xs.abs().le(reach) & ys.abs().le(reach);
+        (xs, ys, (!within).bits())
     }
 }
 

@@ -198,12 +198,10 @@ impl<T: Real> WithCornerWeight<T> for Block<'_, T> {
         } = self;
         let v = ring.view();
         let n = v.len();
-        let inv_scale = ring.params.inv_scale;
-        let xs = Lanes(x).map(|v| v * inv_scale);
-        let ys = Lanes(y).map(|v| v * inv_scale);
-        let mut redo = 0u32;
+        let points = std::array::from_fn(|i| Point::<T, 2>::new(x[i], y[i]));
+        let (xs, ys, mut redo) = ring.params.scaled_lanes(&points);
         for (i, row) in rows.iter().enumerate() {
-            if !xs.0[i].is_finite() || !ys.0[i].is_finite() || row.len() != n {
+            if row.len() != n {
                 redo |= 1 << i;
             }
         }

@@ -226,9 +226,8 @@ impl<T: Real, const N: usize> GradientKernel<T, N> for Ring<T> {
         if N != 2 || redo == ALL_LANES || scratch.len() != self.scratch_len() {
             return ALL_LANES;
         }
-        let inv = self.params.inv_scale;
-        let xs = Lanes(x.map(|p| p[0] * inv));
-        let ys = Lanes(x.map(|p| p[1] * inv));
+        let (xs, ys, beyond) = self.params.scaled_lanes(x);
+        let redo = redo | beyond;
         self.params.weight.dispatch(Block {
             ring: self,
             xs,
