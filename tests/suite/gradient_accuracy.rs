@@ -25,36 +25,34 @@
 //! in {1, 2}; the custom `c` and the rows "1, gen" and "r, gen" (the same `c = 1` and `c = r`
 //! written as custom weightings) take the generic path, so every 2D row is measured on both.
 //!
-//! Measured on main at 2f1d1e5 (merged into this branch), every probe and parameter (the
+//! Measured on main at 435650d (merged into this branch), every probe and parameter (the
 //! ignored full tests included): the worst `max |g - g_ref| / max(1, max |g_ref|)` per distance
 //! class.
 //!
 //! | class                     | 2D       | 3D       | 4D       |
 //! |---------------------------|----------|----------|----------|
-//! | facet 1e-14..1e-10        | 1.2e-15  | 3.6e-15  | 7.8e-16  |
+//! | facet 1e-14..1e-10        | 1.2e-15  | 2.5e-15  | 5.6e-16  |
 //! | facet 1e-8..0.3           | 1.4e-15  | 5.0e-15  | 8.9e-16  |
-//! | facet near its faces      | 9.3e-3   | 1.5e-5   | 4.4e-14  |
-//! | ridge (3D: incl. spine)   | -        | 1.9e-3   | 6.0e-15  |
-//! | vertex 1e-12..1e-3        | 3.7e-4   | 2.5e-4   | 8.5e-16  |
+//! | facet near its faces      | 9.3e-3   | 1.5e-5   | 2.2e-14  |
+//! | ridge (3D: incl. spine)   | -        | 1.9e-3   | 6.1e-15  |
+//! | vertex 1e-12..1e-3        | 3.7e-4   | 2.6e-13  | 8.5e-16  |
 //! | far 1..1e6                | 1.9e-15  | 3.2e-15  | 1.0e-15  |
 //!
 //! Where it is above `1e-12`:
 //! - 2D next to vertices ("vertex", and "facet near its faces", which comes within `1e-12` of
-//!   a vertex along an edge) with `c = r^alpha` and `beta = 1` (`c = r^2` with `beta = 2` as
-//!   well), on every 2D shape and every path (ring, open, generic): the error grows as
-//!   `eps / distance` (`3.7e-4` at `1e-12`; the conditioning there is `3e-16`, so this is the
-//!   crate's, not the problem's). `c = 1` keeps `3e-13` (generic) or `4e-16` (ring) there.
-//! - 3D next to vertices of the open boundary (open sheet, `9.6e-6`; three-fin sheet,
-//!   `2.5e-4`), for every `c` with `beta = 1`: since 290a4c8 the boundary's form of the
-//!   gradients is taken only with three or more facets within `1e-3`
-//!   (`tolerance::GRADIENT_NEAR_FACETS`). With the rule before it (one facet within `1e-2`,
-//!   measured in a scratch copy of src) the 2D and 3D tests pass on every shape but the ring's
-//!   `c = r^alpha` rows.
-//! - 3D next to the three-fin sheet's ridge and spine (`1.9e-3`): ill-conditioned there
-//!   (cond `1.1e-3`), within the conditioned bound (`17 cond` at most).
+//!   a vertex along an edge), in the 2D fast paths only: the ring path with `c = r^alpha`
+//!   (`c = r`, `beta = 1`: `7.9e-5`; `c = r^2`: `3.7e-4`), the open 2D path (`Planar`) with
+//!   `c = r^alpha` and, at branching vertices (skeleton tree, graph), with `c = 1` as well
+//!   (`9.1e-5`); the error grows as `eps / distance` and the conditioning there is `3e-16`, so
+//!   it is the crate's. The generic path (the "gen" and custom rows) keeps `2.7e-13` at the
+//!   same points.
+//! - 3D next to the three-fin sheet's ridge and spine (`1.9e-3`) and along its edges near the
+//!   ridge ("facet near its faces", `1.5e-5`): ill-conditioned there (cond up to `1.1e-3`),
+//!   within the conditioned bound (`17 cond` at most).
 //!
 //! The minimal cases are the ignored `known_failure_*` tests at the end of this file; the tests
-//! without the classes next to vertices (`*_off_vertices`) run in CI until they are fixed.
+//! without the classes next to vertices (`gradients_match_the_reference_in_2d_off_vertices`) run
+//! in CI until they are fixed.
 
 use super::common::*;
 use super::gradient_reference::*;
@@ -462,7 +460,7 @@ fn measure_4d(bound: Bound, table: &mut Table, failures: &mut Vec<String>) {
 }
 
 #[test]
-#[ignore = "gradient bug on main (290a4c8 and the ring path): next to 2D vertices with c = r^alpha, and next to open 3D boundary vertices, errors up to 4e-4 at 1e-12 (see known_failure_*)"]
+#[ignore = "gradient bug on main (435650d): the 2D fast paths (ring, Planar) next to vertices, c = r^alpha (and c = 1 at branching vertices): up to 3.7e-4 at 1e-12; the generic path keeps 2.7e-13 (see known_failure_*)"]
 fn gradients_match_the_reference_in_2d() {
     let (mut table, mut failures) = (Table::new(), Vec::new());
     measure_2d(Bound::Conditioned, &mut table, &mut failures);
@@ -470,7 +468,6 @@ fn gradients_match_the_reference_in_2d() {
 }
 
 #[test]
-#[ignore = "gradient bug on main (290a4c8 and the ring path): next to 2D vertices with c = r^alpha, and next to open 3D boundary vertices, errors up to 4e-4 at 1e-12 (see known_failure_*)"]
 fn gradients_match_the_reference_in_3d() {
     let (mut table, mut failures) = (Table::new(), Vec::new());
     measure_3d(Bound::Conditioned, &mut table, &mut failures);
@@ -495,19 +492,6 @@ fn gradients_match_the_reference_in_2d_off_vertices() {
         &mut failures,
     );
     report(2, &table, &failures);
-}
-
-/// [`gradients_match_the_reference_in_3d`] without the classes next to vertices (which main
-/// fails).
-#[test]
-fn gradients_match_the_reference_in_3d_off_vertices() {
-    let (mut table, mut failures) = (Table::new(), Vec::new());
-    measure_3d_classes(
-        (Bound::Conditioned, Classes::OffVertices),
-        &mut table,
-        &mut failures,
-    );
-    report(3, &table, &failures);
 }
 
 /// The requirement as it stands: `1e-12` at every probe, ill-conditioned ones
@@ -758,7 +742,8 @@ fn assert_accurate<const N: usize>(
 }
 
 /// The closed-polygon (ring) path with `c = r^alpha`, `1e-12` from a vertex (here `P1` of the
-/// concave 7-gon, direction `(0.6, -0.8)`, outside): measured on main at 2f1d1e5, error
+/// concave 7-gon, direction `(0.6, -0.8)`, outside): measured on main at 2f1d1e5 and 435650d,
+/// error
 /// `3.9e-5` (identities `2.7e-5`) for `c = r`, `beta = 1`; `5.4e-5` for `c = r^2`, `beta = 2`;
 /// it grows as `eps / distance` (`1.1e-13` at `1e-3`, `2.5e-11` at `1e-6`, `9.2e-8` at
 /// `1e-9`). `c = 1` is exact to `4e-16` there. Not affected by the near-form threshold.
@@ -773,15 +758,11 @@ fn known_failure_ring_path_with_c_r_next_to_a_vertex() {
 }
 
 /// The generic path with `c = r^alpha` next to a vertex of two facets (`beta = 1.5` takes the
-/// generic path in 2D; the concave 7-gon's `P0`, direction `(0.6, -0.8)`, `1e-12`): measured
-/// on main at 2f1d1e5, error `1.1e-10` (identities `1.6e-10`), `2.4e-12` at `1e-9`. Since
-/// 290a4c8 a point takes the boundary's form of the gradients only with three or more facets
-/// within `1e-3` (`tolerance::GRADIENT_NEAR_FACETS`); reverting to one facet within `1e-2`
-/// (the rule before) passes `gradients_match_the_reference_in_2d` for every shape but the
-/// ring's rows (measured in a scratch copy).
+/// generic path in 2D; the concave 7-gon's `P0`, direction `(0.6, -0.8)`, `1e-12`): failed on
+/// main at 2f1d1e5 (error `1.1e-10`, identities `1.6e-10`: since 290a4c8 the boundary's form
+/// was taken only with three or more facets near); passes since 435650d.
 #[test]
-#[ignore = "gradient bug on main since 290a4c8: the generic path with c = r^alpha next to a two-facet vertex (1.1e-10 at 1e-12)"]
-fn known_failure_generic_path_with_c_r_next_to_a_two_facet_vertex() {
+fn generic_path_with_c_r_next_to_a_two_facet_vertex() {
     let shape = concave_heptagon();
     let x = shape.vertices()[0] + Point::from([0.6, -0.8]) * 1e-12;
     assert_accurate(
@@ -793,13 +774,11 @@ fn known_failure_generic_path_with_c_r_next_to_a_two_facet_vertex() {
 }
 
 /// The generic path next to a vertex on the open boundary of a 3D sheet (`open_sheet`, vertex
-/// 12, direction `(0.48, 0.6, 0.64)`, `1e-12`, `c = 1`, `beta = 1`): measured on main at
-/// 2f1d1e5, error `8.8e-7` (the identities hold, `5e-16`); `9.4e-10` at `1e-9`, `1.1e-12` at
-/// `1e-6`. Same cause as the two-facet vertex (290a4c8's three-facet rule); reverting it
-/// passes `gradients_match_the_reference_in_3d` (measured in a scratch copy).
+/// 12, direction `(0.48, 0.6, 0.64)`, `1e-12`, `c = 1`, `beta = 1`): failed on main at
+/// 2f1d1e5 (error `8.8e-7`, the identities holding to `5e-16`; 290a4c8's three-facet rule);
+/// passes since 435650d.
 #[test]
-#[ignore = "gradient bug on main since 290a4c8: next to an open 3D boundary vertex (8.8e-7 at 1e-12, c = 1)"]
-fn known_failure_generic_path_next_to_an_open_boundary_vertex_in_3d() {
+fn generic_path_next_to_an_open_boundary_vertex_in_3d() {
     let (v, f) = open_sheet();
     let shape = ControlShape::new(v, f).unwrap();
     let x = shape.vertices()[12] + Point::from([0.48, 0.6, 0.64]) * 1e-12;
@@ -807,7 +786,7 @@ fn known_failure_generic_path_next_to_an_open_boundary_vertex_in_3d() {
 }
 
 /// Next to vertices of the 5D cross-polytope (perturbed by up to 0.1, `c = 1`, `beta = 1`;
-/// the `proptest` cases of `gradient_properties`): measured on main at 2f1d1e5, with
+/// the `proptest` cases of `gradient_properties`): measured on main at 2f1d1e5 and 435650d, with
 /// `Rng(13889056522045001668)`, `1.0e-4` from a vertex, error `4.6e-13`, identities `4.6e-13`;
 /// with `Rng(9483346529780761702)`, next to the vertex near `e_1`, identities `3.9e-11` (bound
 /// `1e-13`). 4D passes at every probe (`8.5e-16`).

@@ -181,7 +181,11 @@ fn point_at<const N: usize>(
     match kind {
         0 => rng.point::<N>(2.0),
         1 => {
-            let side = if rng.next_u64().is_multiple_of(2) { 1.0 } else { -1.0 };
+            let side = if rng.next_u64().is_multiple_of(2) {
+                1.0
+            } else {
+                -1.0
+            };
             interior(&f, rng, 0.05) + normal_of(&f) * (side * 10f64.powi(-e))
         }
         2 => {
@@ -300,7 +304,7 @@ fn check_classes<const N: usize>(
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 
-    /// In 2D without the points next to vertices (which main fails for `c = r^alpha`: see
+    /// In 2D without the points next to vertices (which main's 2D fast paths fail: see
     /// `identities_values_and_differences_2d_next_to_vertices`).
     #[test]
     fn identities_values_and_differences_2d(
@@ -311,7 +315,7 @@ proptest! {
 
     /// In 2D with every class of points, those next to vertices included.
     #[test]
-    #[ignore = "gradient bug on main: identities fail next to 2D vertices with c = r^alpha (ring path, and generic path since 290a4c8), e.g. 1.5e-8"]
+    #[ignore = "gradient bug on main (435650d): identities fail next to 2D vertices in the 2D fast paths (c = r^alpha; c = 1 at branching vertices), e.g. 1.5e-8"]
     fn identities_values_and_differences_2d_next_to_vertices(
         kind in 0usize..6, beta in 0usize..4, w in 0usize..WEIGHTINGS, seed in any::<u64>()
     ) {
@@ -463,7 +467,7 @@ fn f32_gradients_match_f64_to_f32_precision() {
 
 /// [`f32_against_f64`] with points next to vertices as well.
 #[test]
-#[ignore = "gradient bug on main since 290a4c8: f32 next to a 2D vertex (concave 7-gon, c = 1, 1e-5: 6.5e-3 > 5.4e-4); passes with the rule before 290a4c8"]
+#[ignore = "gradient bug on main (435650d): f32 next to a 2D vertex (concave 7-gon, c = 1, beta = 1, 1e-5: 6.5e-3 > 5.4e-4 at [0.30000752, 0.7999934])"]
 fn f32_gradients_match_f64_to_f32_precision_next_to_vertices() {
     f32_against_f64(true);
 }
@@ -569,7 +573,7 @@ fn finite_gradients_next_to_facets_and_vertices() {
 
 /// [`near_boundary`] at [`TINY_ALL`] for every parameter in 2D, 3D and 4D.
 #[test]
-#[ignore = "gradient bug on main: the concave 7-gon with c = 1 at 1e-20 from a vertex (identities 1.4e-8); c = r^alpha next to 2D vertices (see gradient_accuracy's known_failure_*)"]
+#[ignore = "gradient bug on main (435650d): the concave 7-gon 1e-20 from a vertex, identities 7.2e-13 at [-7.489432006599683e-21, -6.626341993779089e-21]; c = r^alpha next to 2D vertices (see gradient_accuracy's known_failure_*)"]
 fn finite_gradients_next_to_vertices_at_every_distance() {
     let all = [(1.0, 0), (2.0, 1), (3.0, 2)];
     near_boundary("concave 7-gon", &concave_heptagon(), 900, &all, &TINY_ALL);
@@ -580,12 +584,10 @@ fn finite_gradients_next_to_vertices_at_every_distance() {
 }
 
 /// The concave 7-gon, `c = 1`, `beta = 1`, `1e-20` from its vertex `P0` (the origin) in the
-/// direction `(0.7826, 0.6225)` (inside): measured on main at 2f1d1e5, identities `1.4e-8` and
-/// `6.2e-9` (bound `1e-13`); at `1e-12` and at `1e-50` in the same direction they hold to
-/// `1e-15`.
+/// direction `(0.7826, 0.6225)` (inside): failed on main at 2f1d1e5 (identities `1.4e-8`);
+/// passes since 435650d.
 #[test]
-#[ignore = "gradient bug on main: concave 7-gon, c = 1, 1e-20 from a vertex, identities 1.4e-8"]
-fn known_failure_identities_1e_20_from_a_polygon_vertex() {
+fn identities_1e_20_from_a_polygon_vertex() {
     let coords = YanSchaefer::standard(concave_heptagon()).unwrap();
     let x = Point::from([7.825950385690104e-21, 6.22531128223456e-21]);
     check_points(&coords, &[("vertex", x)]).unwrap();
