@@ -21,10 +21,12 @@ class ShapeError(ValueError):
 
 class EvaluationError(ValueError):
     """Coordinates could not be evaluated at a query point (a NaN or infinite coordinate, a
-    pole, a point on the boundary for homogeneous weights, ...). The message names the row of
-    X; the attribute ``row`` holds it."""
+    pole, a point on the boundary for homogeneous weights or gradients, ...). The message names
+    the row of X; the attribute ``row`` holds it. When the construction itself cannot do what
+    was asked (it does not provide gradients), the message names the construction and ``row``
+    is None."""
 
-    row: int
+    row: Optional[int]
 
 class BarycentricCoordinates:
     """Generalized barycentric coordinates over a control shape: the common base class of
@@ -49,6 +51,18 @@ class BarycentricCoordinates:
         their sums ``W`` of shape (k,), with ``coordinates = w / W[:, None]``. Infinite on the
         boundary, and they can overflow next to it or far away: an ``EvaluationError`` naming
         the row (never a NaN or an infinity in the output)."""
+    def gradients(self, X: ArrayLike, *, threads: Optional[int] = None) -> NDArray[np.floating]:
+        """The gradients of the coordinates at each row of ``X`` as a new (k, n, N) array:
+        ``G[i, v, j]`` is ``d lambda_v / d x_j`` at ``X[i]``; ``G.sum(axis=1) == 0`` and
+        ``V.T @ G[i] == I``. On a facet or at a vertex the gradient jumps: an
+        ``EvaluationError`` naming the row and the facet. A construction without gradients
+        raises ``EvaluationError`` naming it (``row`` is None). Same conversions, threads and
+        other errors as ``coordinates``."""
+    def coordinates_and_gradients(
+        self, X: ArrayLike, *, threads: Optional[int] = None
+    ) -> Tuple[NDArray[np.floating], NDArray[np.floating]]:
+        """The coordinates (k, n) and their gradients (k, n, N) at each row of ``X`` in one
+        pass, equal bit for bit to ``coordinates(X)`` and ``gradients(X)``."""
     @property
     def vertex_count(self) -> int:
         """The number of vertices n (the number of coordinates per point)."""
@@ -129,13 +143,28 @@ class MeanValue3d(BarycentricCoordinates):
 
 class Binding:
     """Points bound to a construction by their coordinates, for cage deformation:
-    ``deform(V_new)`` moves point i to ``sum_v lambda_v(X[i]) V_new[v]``."""
+    ``deform(V_new)`` moves point i to ``sum_v lambda_v(X[i]) V_new[v]``. With
+    ``gradients=True`` it also holds the coordinates' gradients, and ``jacobians(V_new)`` gives
+    the Jacobian of the deformation at every bound point."""
 
     def __init__(
-        self, coords: BarycentricCoordinates, X: ArrayLike, *, threads: Optional[int] = None
+        self,
+        coords: BarycentricCoordinates,
+        X: ArrayLike,
+        *,
+        gradients: bool = False,
+        threads: Optional[int] = None,
     ) -> None: ...
     def deform(self, V_new: ArrayLike, *, threads: Optional[int] = None) -> NDArray[np.floating]:
         """The bound points for new cage vertex positions ``V_new`` (n, N): a new (k, N) array."""
+    def jacobians(self, V_new: ArrayLike, *, threads: Optional[int] = None) -> NDArray[np.floating]:
+        """The Jacobians of the deformation for new cage vertex positions ``V_new`` (n, N): a
+        new (k, N, N) array, ``J[i] = sum_v V_new[v] (grad lambda_v(X[i]))^T``, so
+        ``J[i, j, l] = d y_j / d x_l``; normals move with ``inv(J[i]).T``. Needs
+        ``gradients=True`` (else ``ValueError``)."""
+    @property
+    def has_gradients(self) -> bool:
+        """Whether the binding holds the gradients (made with ``gradients=True``)."""
     def __len__(self) -> int:
         """The number of bound points k."""
     @property

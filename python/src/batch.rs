@@ -76,8 +76,8 @@ impl Threads {
 }
 
 /// A block kernel: `(first row, points, workspace, rows, per-point values)`, writing the rows
-/// of those points (and one value per point where the batch has them), or the first failing
-/// row.
+/// of those points (and the points' values of a second output where the batch has one), or
+/// the first failing row.
 pub(crate) type Kernel<'a, T, const N: usize> = dyn Fn(
         usize,
         &[Point<T, N>],
@@ -88,15 +88,16 @@ pub(crate) type Kernel<'a, T, const N: usize> = dyn Fn(
     + Sync
     + 'a;
 
-/// Runs `kernel` over `points` in blocks: row `i` of `out` (`width` values) and element `i` of
-/// `side` (if given) belong to `points[i]`. In parallel, about eight blocks per thread (64 to
+/// Runs `kernel` over `points` in blocks: row `i` of `out` (`width` values) and, for `side =
+/// Some((values, side_width))`, elements `i * side_width..(i + 1) * side_width` of `values`
+/// belong to `points[i]`. In parallel, about eight blocks per thread (64 to
 /// 4096 rows each), as the crate's `par_evaluate_batch`. Returns the failing row with the
 /// smallest index.
 pub(crate) fn drive<T: Scalar, const N: usize>(
     points: &[Point<T, N>],
     out: &mut [T],
     width: usize,
-    side: Option<&mut [T]>,
+    side: Option<(&mut [T], usize)>,
     parallel: bool,
     kernel: &Kernel<'_, T, N>,
 ) -> Result<(), RowError> {
@@ -104,12 +105,13 @@ pub(crate) fn drive<T: Scalar, const N: usize>(
     if k == 0 || width == 0 {
         return Ok(());
     }
-    if out.len() != k * width || side.as_ref().is_some_and(|s| s.len() != k) {
+    let side_bad = side
+        .as_ref()
+        .and_then(|(s, w)| (s.len() != k * w).then(|| (k * w, s.len())));
+    let out_bad = (out.len() != k * width).then(|| (k * width, out.len()));
+    if let Some((expected, found)) = out_bad.or(side_bad) {
         // Not reachable from Python (the outputs are allocated to fit); never a panic.
-        let error = gbc::EvalError::BufferLength {
-            expected: k * width,
-            found: out.len(),
-        };
+        let error = gbc::EvalError::BufferLength { expected, found };
         return Err(RowError::eval(0, error));
     }
     let block = if parallel {
@@ -117,7 +119,7 @@ pub(crate) fn drive<T: Scalar, const N: usize>(
     } else {
         SEQUENTIAL_BLOCK
     };
-    let mut sides = side.map(|s| s.chunks_mut(block));
+    let mut sides = side.map(|(s, w)| s.chunks_mut((block * w).max(1)));
     let tasks: Vec<_> = points
         .chunks(block)
         .zip(out.chunks_mut(block * width))

@@ -281,6 +281,96 @@ pub(crate) fn coordinate_rows<T: Scalar, const N: usize>(
     Ok(())
 }
 
+/// The coordinates and their gradients at every point (rows of `X`): the gradients as a new
+/// `(k, n, N)` array (`[i, v, j] = d lambda_v / d x_j` at `X[i]`, the crate's layout) and, if
+/// `with_values`, the coordinates as a new `(k, n)` array (else they go to a scratch buffer).
+/// `construction` (the class name) names a construction without gradients in the error.
+fn gradients_impl<'py, T: Scalar, const N: usize>(
+    py: Python<'py>,
+    c: &DynCoords<T, N>,
+    x: &Bound<'py, PyAny>,
+    threads: &Threads,
+    with_values: bool,
+    construction: &str,
+) -> PyResult<(Option<Bound<'py, PyAny>>, Bound<'py, PyAny>)> {
+    let points = arrays::points::<T, N>(py, x, "X")?;
+    let n = c.vertex_count();
+    let k = points.len();
+    let grads = arrays::zeros::<T>(py, &[k, n, N])?;
+    let values = if with_values {
+        Some(arrays::zeros::<T>(py, &[k, n])?)
+    } else {
+        None
+    };
+    {
+        let mut grads_rw = grads.try_readwrite()?;
+        let side = grads_rw.as_slice_mut()?;
+        let mut values_rw = values.as_ref().map(|v| v.try_readwrite()).transpose()?;
+        let mut scratch = Vec::new();
+        let rows = match values_rw.as_mut() {
+            Some(v) => v.as_slice_mut()?,
+            None => {
+                scratch.resize(k * n, T::zero());
+                &mut scratch[..]
+            }
+        };
+        let kernel = |first: usize,
+                      pts: &[Point<T, N>],
+                      ws: &mut Workspace<T, N>,
+                      rows: &mut [T],
+                      grads: Option<&mut [T]>| {
+            let Some(grads) = grads else {
+                // Not reachable (`drive` gives every block its part); never a panic.
+                let error = gbc::EvalError::BufferLength {
+                    expected: pts.len() * n * N,
+                    found: 0,
+                };
+                return Err(RowError::eval(first, error));
+            };
+            gradient_rows(c, first, pts, ws, rows, grads)
+        };
+        py.detach(|| {
+            threads.run(|parallel| drive(&points, rows, n, Some((side, n * N)), parallel, &kernel))
+        })
+        .map_err(|e| e.into_py_for(py, "X", construction))?;
+    }
+    Ok((values.map(Bound::into_any), grads.into_any()))
+}
+
+/// One block of coordinate rows and their gradients (`gradient_rows`); if it fails, the points
+/// one at a time to find the first failing row. Gradients that are not finite are an error
+/// (never an infinity or a NaN in the output).
+pub(crate) fn gradient_rows<T: Scalar, const N: usize>(
+    c: &DynCoords<T, N>,
+    first: usize,
+    pts: &[Point<T, N>],
+    ws: &mut Workspace<T, N>,
+    rows: &mut [T],
+    grads: &mut [T],
+) -> Result<(), RowError> {
+    let n = c.vertex_count();
+    if c.gradient_rows(pts, ws, rows, grads).is_err() {
+        for (i, (x, (row, grad))) in pts
+            .iter()
+            .zip(rows.chunks_exact_mut(n).zip(grads.chunks_exact_mut(n * N)))
+            .enumerate()
+        {
+            c.evaluate_with_gradients(x, ws, row, grad)
+                .map_err(|error| RowError::eval(first + i, error))?;
+        }
+    }
+    if let Some(i) = grads
+        .chunks_exact(n * N)
+        .position(|g| g.iter().any(|d| !d.is_finite()))
+    {
+        return Err(RowError {
+            row: first + i,
+            error: Failure::NonFiniteGradients,
+        });
+    }
+    Ok(())
+}
+
 /// The homogeneous weights `(k, n)` and their sums `(k,)` at every point.
 fn weights_impl<'py, T: Scalar, const N: usize>(
     py: Python<'py>,
@@ -319,7 +409,7 @@ fn weights_impl<'py, T: Scalar, const N: usize>(
             Ok(())
         };
         py.detach(|| {
-            threads.run(|parallel| drive(&points, rows, n, Some(side), parallel, &kernel))
+            threads.run(|parallel| drive(&points, rows, n, Some((side, 1)), parallel, &kernel))
         })
         .map_err(|e| e.into_py(py, "X"))?;
     }
@@ -384,6 +474,53 @@ impl Coordinates {
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let threads = Threads::from_arg(threads)?;
         dispatch!(&self.inner, c => weights_impl(py, &**c, X, &threads))
+    }
+
+    /// The gradients of the coordinates at each row of `X` (shape `(k, N)`), as a new
+    /// `(k, n, N)` array of this object's dtype: `G[i, v, j]` is `d lambda_v / d x_j` at
+    /// `X[i]`. At every point the gradients sum to zero over the vertices
+    /// (`G.sum(axis=1) == 0`) and `V.T @ G[i] == I` (the derivative of linear precision).
+    ///
+    /// On a facet or at a vertex the coordinates are continuous but their gradient jumps, so
+    /// there it raises `EvaluationError` naming the row and the facet (move the point off the
+    /// boundary to the side whose one-sided gradient you want). Same conversions, threads and
+    /// other errors as `coordinates`; a construction that does not provide gradients raises
+    /// `EvaluationError` naming the construction (its `row` is None).
+    #[allow(non_snake_case)]
+    #[pyo3(signature = (X, *, threads = None))]
+    fn gradients<'py>(
+        slf: &Bound<'py, Self>,
+        X: &Bound<'py, PyAny>,
+        threads: Option<i64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let threads = Threads::from_arg(threads)?;
+        let class = slf.get_type().qualname()?.to_string();
+        let (_, grads) =
+            dispatch!(&slf.get().inner, c => gradients_impl(py, &**c, X, &threads, false, &class))?;
+        Ok(grads)
+    }
+
+    /// The coordinates and their gradients at each row of `X` in one pass: a pair
+    /// `(lam, G)` with `lam` of shape `(k, n)` (equal to `coordinates(X)` bit for bit) and `G`
+    /// of shape `(k, n, N)` (equal to `gradients(X)` bit for bit). Same conversions, threads
+    /// and errors as `gradients`.
+    #[allow(non_snake_case)]
+    #[pyo3(signature = (X, *, threads = None))]
+    fn coordinates_and_gradients<'py>(
+        slf: &Bound<'py, Self>,
+        X: &Bound<'py, PyAny>,
+        threads: Option<i64>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let py = slf.py();
+        let threads = Threads::from_arg(threads)?;
+        let class = slf.get_type().qualname()?.to_string();
+        let (values, grads) =
+            dispatch!(&slf.get().inner, c => gradients_impl(py, &**c, X, &threads, true, &class))?;
+        let values = values.ok_or_else(|| {
+            pyo3::exceptions::PyRuntimeError::new_err("the coordinates were not computed")
+        })?;
+        Ok((values, grads))
     }
 
     /// The number of vertices n (the number of coordinates per point).

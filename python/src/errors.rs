@@ -16,8 +16,10 @@ pyo3::create_exception!(
     EvaluationError,
     PyValueError,
     "Coordinates could not be evaluated at a query point (a NaN or infinite coordinate, a pole, \
-     a point on the boundary for homogeneous weights, ...). The message names the row of X; the \
-     attribute `row` holds it."
+     a point on the boundary for homogeneous weights or gradients, ...). The message names the \
+     row of X; the attribute `row` holds it. When the construction itself cannot do what was \
+     asked (it does not provide gradients), the message names the construction and `row` is \
+     None."
 );
 
 /// A crate construction error as a Python `ShapeError`.
@@ -33,6 +35,10 @@ pub(crate) enum Failure {
     /// The crate returned homogeneous weights that are not finite (they overflow next to the
     /// boundary or far from the shape); the package reports it instead of returning them.
     NonFiniteWeights,
+    /// The crate returned gradients that are not finite (an overflow of the precision; the crate
+    /// promises finite gradients off the boundary, so this is a guard); the package reports it
+    /// instead of returning them.
+    NonFiniteGradients,
 }
 
 impl std::fmt::Display for Failure {
@@ -42,6 +48,10 @@ impl std::fmt::Display for Failure {
             Failure::NonFiniteWeights => write!(
                 f,
                 "the homogeneous weights are not finite here (they overflow this close to the boundary or this far from the shape; the coordinates are defined)"
+            ),
+            Failure::NonFiniteGradients => write!(
+                f,
+                "the gradients are not finite here (they overflow this precision; the coordinates are defined)"
             ),
         }
     }
@@ -69,6 +79,29 @@ impl RowError {
     pub(crate) fn into_py(self, py: Python<'_>, what: &str) -> PyErr {
         let err = EvaluationError::new_err(format!("row {} of {what}: {}", self.row, self.error));
         if let Err(e) = err.value(py).setattr("row", self.row) {
+            return e;
+        }
+        err
+    }
+
+    /// Whether the failure is the construction's rather than the point's: it does not provide
+    /// gradients (every point would fail the same way).
+    fn is_the_constructions(&self) -> bool {
+        matches!(
+            self.error,
+            Failure::Eval(gbc::EvalError::NoGradients | gbc::EvalError::MissingWeightGradient)
+        )
+    }
+
+    /// [`RowError::into_py`] for a failure that may be the construction's: then the message
+    /// names the construction (`construction`, its class name) instead of a row, and `row` is
+    /// None.
+    pub(crate) fn into_py_for(self, py: Python<'_>, what: &str, construction: &str) -> PyErr {
+        if !self.is_the_constructions() {
+            return self.into_py(py, what);
+        }
+        let err = EvaluationError::new_err(format!("{construction}: {}", self.error));
+        if let Err(e) = err.value(py).setattr("row", py.None()) {
             return e;
         }
         err

@@ -2,15 +2,17 @@
 //!
 //! - `gbc-reference write DIR`: evaluates every construction of the crate (2D to 5D, f64 and
 //!   f32, every shape constructor) with the crate's batch functions and writes the inputs and
-//!   the results to `DIR` as raw little-endian arrays, listed in `DIR/manifest.json`. The Python
-//!   tests rebuild each case from the same inputs and compare the results bit for bit.
+//!   the results to `DIR` as raw little-endian arrays, listed in `DIR/manifest.json`: the
+//!   coordinates, the homogeneous weights, a deformation and, where the crate has them, the
+//!   gradients and the deformation's Jacobians. The Python tests rebuild each case from the
+//!   same inputs and compare the results bit for bit.
 //! - `gbc-reference time DIR ROUNDS`: the crate's fixed 2D workload (the regular 128-gon of
 //!   radius 1, 100 000 points uniform in [-1.2, 1.2]^2 from SplitMix64 seed 2019, c = 1,
 //!   beta = 1) timed through `batch::evaluate_batch` on one thread, best of `ROUNDS`; writes
 //!   the vertices and points to `DIR` so that the Python side times the very same work, and
 //!   prints one JSON line.
 
-use gbc::batch::{evaluate_batch, par_evaluate_batch};
+use gbc::batch::{evaluate_batch, gradient_batch, par_evaluate_batch, par_gradient_batch};
 use gbc::{
     shapes, BarycentricCoordinates, Binding, ControlShape, FloaterHormannKos, MeanValue2d,
     MeanValue3d, Point, Real, Weighting, Workspace, YanSchaefer,
@@ -174,6 +176,7 @@ impl Writer {
             self.points(&mut case, "X_weights", wx);
             self.reals(&mut case, "w", &[wx.len(), n], &w);
             self.reals(&mut case, "W", &[wx.len()], &sums);
+            self.gradients(&mut case, c, wx, v_new);
         }
         if let Some(v_new) = v_new {
             let binding = Binding::new(c, x).unwrap_or_else(|e| fail(e));
@@ -184,6 +187,73 @@ impl Writer {
         let mut fields = case.fields;
         fields.push(format!("\"arrays\": {{{}}}", case.arrays.join(", ")));
         self.cases.push(format!("{{{}}}", fields.join(", ")));
+    }
+
+    /// The coordinates and their gradients at `wx` (off the boundary: the weights are finite
+    /// there) with the crate's batch functions (checking that the sequential, parallel and
+    /// one-point results agree bit for bit) and, with `v_new`, the Jacobians of the deformation
+    /// of a binding of `wx` (row-major: `J[i, j, k] = d y_j / d x_k`). A construction without
+    /// gradients records the crate's message as `gradient_error` instead.
+    fn gradients<T: Raw, const N: usize, C: BarycentricCoordinates<T, N> + Sync>(
+        &self,
+        case: &mut Case,
+        c: &C,
+        wx: &[Point<T, N>],
+        v_new: Option<&[Point<T, N>]>,
+    ) {
+        let n = c.vertex_count();
+        let name = case.name.clone();
+        let fail = |e: gbc::EvalError| -> ! {
+            eprintln!("case {name} (gradients): {e}");
+            std::process::exit(1)
+        };
+        let mut values = vec![T::zero(); wx.len() * n];
+        let mut grads = vec![T::zero(); wx.len() * n * N];
+        match gradient_batch(c, wx, &mut values, &mut grads) {
+            Ok(()) => {}
+            Err(e @ gbc::EvalError::NoGradients) => {
+                case.fields.push(format!("\"gradient_error\": \"{e}\""));
+                return;
+            }
+            Err(e) => fail(e),
+        }
+        let mut par_values = vec![T::zero(); values.len()];
+        let mut par_grads = vec![T::zero(); grads.len()];
+        par_gradient_batch(c, wx, &mut par_values, &mut par_grads).unwrap_or_else(|e| fail(e));
+        let mut one_values = vec![T::zero(); values.len()];
+        let mut one_grads = vec![T::zero(); grads.len()];
+        let mut ws = Workspace::new();
+        for ((x, row), grad) in wx
+            .iter()
+            .zip(one_values.chunks_exact_mut(n))
+            .zip(one_grads.chunks_exact_mut(n * N))
+        {
+            c.evaluate_with_gradients(x, &mut ws, row, grad)
+                .unwrap_or_else(|e| fail(e));
+        }
+        let same = |a: &[T], b: &[T]| a.iter().zip(b).all(|(x, y)| x.bits() == y.bits());
+        if !same(&values, &par_values)
+            || !same(&grads, &par_grads)
+            || !same(&values, &one_values)
+            || !same(&grads, &one_grads)
+        {
+            eprintln!(
+                "case {}: sequential, parallel and one-point gradients differ",
+                case.name
+            );
+            std::process::exit(1);
+        }
+        self.reals(case, "gradient_values", &[wx.len(), n], &values);
+        self.reals(case, "gradients", &[wx.len(), n, N], &grads);
+        if let Some(v_new) = v_new {
+            let binding = Binding::with_gradients(c, wx).unwrap_or_else(|e| fail(e));
+            let jacobians = binding.jacobians(v_new).unwrap_or_else(|e| fail(e));
+            let flat: Vec<T> = jacobians
+                .iter()
+                .flat_map(|j| j.transpose().iter().copied().collect::<Vec<T>>())
+                .collect();
+            self.reals(case, "jacobians", &[wx.len(), N, N], &flat);
+        }
     }
 
     fn manifest(&self) {
