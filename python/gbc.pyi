@@ -3,9 +3,9 @@ over polygons, polylines, skeletons, triangle meshes and simplicial complexes in
 dimensions, and the classic mean value, Wachspress and discrete harmonic coordinates.
 
 Arrays follow libigl's conventions: vertices ``V`` (n, N), facets ``F`` (m, N), query points
-``X`` (k, N); ``coordinates(X)`` returns (k, n). The precision follows the dtype of ``V``
-(float32 computes in float32, any other real dtype in float64). Batches run without the GIL on
-all cores, bit for bit as the Rust crate ``gbc``.
+``X`` (k, N); ``coordinates(X)`` returns (k, n) and ``gradients(X)`` (k, n, N). The precision
+follows the dtype of ``V`` (float32 computes in float32, any other real dtype in float64).
+Batches run without the GIL on all cores, bit for bit as the Rust crate ``gbc``.
 """
 
 from typing import Optional, Tuple

@@ -7,7 +7,8 @@
 //! - [`arrays`]: checked conversions of NumPy inputs and fresh NumPy outputs;
 //! - [`typed`]: the eight (precision, dimension) combinations and the one `dispatch!` macro;
 //! - [`batch`]: blocks of rows on rayon threads without the GIL, the first failing row named;
-//! - [`coords`]: the coordinate classes; [`binding`]: cage deformation;
+//! - [`coords`]: the coordinate classes (coordinates, weights, gradients); [`binding`]: cage
+//!   deformation and its Jacobians;
 //! - [`errors`]: `ShapeError` and `EvaluationError`.
 #![forbid(unsafe_code)]
 
@@ -25,8 +26,8 @@ use pyo3::prelude::*;
 /// 5 dimensions, and the classic mean value, Wachspress and discrete harmonic coordinates.
 ///
 /// Arrays follow libigl's conventions: vertices `V` (n, N), facets `F` (m, N), query points
-/// `X` (k, N); `coordinates(X)` returns (k, n). Batches run without the GIL on all cores, bit
-/// for bit as the Rust crate `gbc`.
+/// `X` (k, N); `coordinates(X)` returns (k, n) and `gradients(X)` (k, n, N). Batches run
+/// without the GIL on all cores, bit for bit as the Rust crate `gbc`.
 #[pymodule(name = "gbc")]
 fn gbc_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
