@@ -169,11 +169,11 @@ fn jacobians<'py, T: Scalar, const N: usize>(
 
 /// Points bound to a construction by their coordinates, for cage deformation.
 ///
-/// `Binding(coords, X, *, threads=None)` computes the coordinates of the rows of `X` (shape
-/// `(k, N)`) once; `deform(V_new)` then moves the points with the cage: point `i` goes to
-/// `sum_v lambda_v(X[i]) V_new[v]`, a matrix product with no geometry recomputed. The rest pose
-/// (`V_new = V`) maps every point to itself, and an affine motion of the cage moves every point
-/// by that motion.
+/// `Binding(coords, X, *, gradients=False, threads=None)` computes the coordinates of the rows
+/// of `X` (shape `(k, N)`) once; `deform(V_new)` then moves the points with the cage: point `i`
+/// goes to `sum_v lambda_v(X[i]) V_new[v]`, a matrix product with no geometry recomputed. The
+/// rest pose (`V_new = V`) maps every point to itself, and an affine motion of the cage moves
+/// every point by that motion.
 ///
 /// With `gradients=True` the binding also holds the coordinates' gradients, and
 /// `jacobians(V_new)` gives the Jacobian of the deformation map at every bound point
