@@ -80,7 +80,9 @@ def test_partition_of_unity(case):
     _, coords, V, F, X = case
     lam = coords.coordinates(X)
     assert lam.dtype == coords.dtype and lam.shape == (len(X), len(V))
-    assert np.abs(lam.sum(axis=1) - 1).max() <= tol(coords) * max(1, np.abs(lam).max())
+    # (The sum in float64: the coordinates' error, not that of a float32 sum of them.)
+    total = lam.astype(np.float64).sum(axis=1)
+    assert np.abs(total - 1).max() <= tol(coords) * max(1, np.abs(lam).max())
 
 
 def test_linear_precision(case):
