@@ -460,7 +460,7 @@ fn measure_4d(bound: Bound, table: &mut Table, failures: &mut Vec<String>) {
 }
 
 #[test]
-#[ignore = "gradient bug on main (435650d): the 2D fast paths (ring, Planar) next to vertices, c = r^alpha (and c = 1 at branching vertices): up to 3.7e-4 at 1e-12; the generic path keeps 2.7e-13 (see known_failure_*)"]
+#[ignore = "gradients 1e-3 from 2D vertices (fast and generic paths alike): identities 1e-13 to 4e-13 against the 1e-13 target, gradients within 4e-13 (before the fast paths handed points within 1e-3 of a vertex to the generic path: 3.7e-4 at 1e-12)"]
 fn gradients_match_the_reference_in_2d() {
     let (mut table, mut failures) = (Table::new(), Vec::new());
     measure_2d(Bound::Conditioned, &mut table, &mut failures);
@@ -742,14 +742,12 @@ fn assert_accurate<const N: usize>(
 }
 
 /// The closed-polygon (ring) path with `c = r^alpha`, `1e-12` from a vertex (here `P1` of the
-/// concave 7-gon, direction `(0.6, -0.8)`, outside): measured on main at 2f1d1e5 and 435650d,
-/// error
-/// `3.9e-5` (identities `2.7e-5`) for `c = r`, `beta = 1`; `5.4e-5` for `c = r^2`, `beta = 2`;
-/// it grows as `eps / distance` (`1.1e-13` at `1e-3`, `2.5e-11` at `1e-6`, `9.2e-8` at
-/// `1e-9`). `c = 1` is exact to `4e-16` there. Not affected by the near-form threshold.
+/// concave 7-gon, direction `(0.6, -0.8)`, outside). Before the fast paths handed points within
+/// `1e-3` of a vertex to the generic path's gradients, the error was `3.9e-5` (identities
+/// `2.7e-5`) for `c = r`, `beta = 1` and `5.4e-5` for `c = r^2`, `beta = 2`, growing as
+/// `eps / distance`.
 #[test]
-#[ignore = "gradient bug on main: the ring path with c = r^alpha loses eps / distance next to a vertex (3.9e-5 at 1e-12)"]
-fn known_failure_ring_path_with_c_r_next_to_a_vertex() {
+fn ring_path_with_c_r_next_to_a_vertex() {
     let shape = concave_heptagon();
     let x = shape.vertices()[1] + Point::from([0.6, -0.8]) * 1e-12;
     let r = |a: f64| (Weighting::ridge_distance(a), RefWeight::Distance(a));

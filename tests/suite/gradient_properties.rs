@@ -315,7 +315,7 @@ proptest! {
 
     /// In 2D with every class of points, those next to vertices included.
     #[test]
-    #[ignore = "gradient bug on main (435650d): identities fail next to 2D vertices in the 2D fast paths (c = r^alpha; c = 1 at branching vertices), e.g. 1.5e-8"]
+    #[ignore = "identities next to 2D vertices: 4.2e-13 against 1e-13 (was 1.5e-8 before the fast paths handed such points to the generic path)"]
     fn identities_values_and_differences_2d_next_to_vertices(
         kind in 0usize..6, beta in 0usize..4, w in 0usize..WEIGHTINGS, seed in any::<u64>()
     ) {
@@ -467,7 +467,7 @@ fn f32_gradients_match_f64_to_f32_precision() {
 
 /// [`f32_against_f64`] with points next to vertices as well.
 #[test]
-#[ignore = "gradient bug on main (435650d): f32 next to a 2D vertex (concave 7-gon, c = 1, beta = 1, 1e-5: 6.5e-3 > 5.4e-4 at [0.30000752, 0.7999934])"]
+#[ignore = "f32 next to a 2D vertex (concave 7-gon, c = 1, beta = 1, 1e-5: 1.8e-3 > 5.4e-4 at [0.30000752, 0.7999934]; was 6.5e-3)"]
 fn f32_gradients_match_f64_to_f32_precision_next_to_vertices() {
     f32_against_f64(true);
 }
@@ -573,7 +573,6 @@ fn finite_gradients_next_to_facets_and_vertices() {
 
 /// [`near_boundary`] at [`TINY_ALL`] for every parameter in 2D, 3D and 4D.
 #[test]
-#[ignore = "gradient bug on main (435650d): the concave 7-gon 1e-20 from a vertex, identities 7.2e-13 at [-7.489432006599683e-21, -6.626341993779089e-21]; c = r^alpha next to 2D vertices (see gradient_accuracy's known_failure_*)"]
 fn finite_gradients_next_to_vertices_at_every_distance() {
     let all = [(1.0, 0), (2.0, 1), (3.0, 2)];
     near_boundary("concave 7-gon", &concave_heptagon(), 900, &all, &TINY_ALL);

@@ -9,7 +9,7 @@ use super::{Offsets, Planar};
 use crate::dual::Dual;
 use crate::kernel::{self, GradientKernel};
 use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
-use crate::num::Num;
+use crate::num::{Mask, Num};
 use crate::tolerance;
 use crate::{Point, Real};
 
@@ -52,7 +52,7 @@ impl<T: Real> Planar<T> {
             c + V::select(d.v.ge(limit), V::one(), V::zero())
         });
         let at_least = nalgebra::convert::<f64, T>(tolerance::GRADIENT_NEAR_FACETS as f64);
-        let near = count.ge(V::splat(at_least));
+        let near = count.ge(V::splat(at_least)) | near_a_vertex(r);
         // The weights with their raw gradients, W and the sum of omega Vol g (corner by
         // corner, as the sweep adds W), then the centring.
         let weight = self.params.weight;
@@ -105,6 +105,20 @@ impl<T: Real> Planar<T> {
         }
         ok
     }
+}
+
+/// The points within [`tolerance::gradient_near`] (in units of the shape's size) of a vertex,
+/// from the distances `r` to every vertex. There the fast paths' gradients lose digits like
+/// `eps / r` (measured: `4e-5` at `1e-12` from a vertex of a 7-gon with `c = r`), because
+/// their `A2 = D_s x e` is rounded relative to the far end of each segment; such points take
+/// the generic path's gradients (the values stay the fast path's).
+#[inline(always)]
+pub(crate) fn near_a_vertex<T: Real, V: Num<Scalar = T>, const N: usize>(
+    r: &[Dual<V, N>],
+) -> V::Mask {
+    let near = V::splat(tolerance::gradient_near::<T>());
+    r.iter()
+        .fold(V::Mask::splat(false), |m, r| m | r.v.le(near))
 }
 
 /// The 2D gradients for [`LANES`] points at once: the one-point gradient pass with lanes (so

@@ -8,6 +8,7 @@
 //! range, is left to the generic path's gradients.
 
 use super::super::formulas::{CornerWeight, WithCornerWeight};
+use super::super::gradient::near_a_vertex;
 use super::super::Offsets;
 use super::{sum_in_fours, vertex_sums, Ring};
 use crate::dual::Dual;
@@ -90,7 +91,7 @@ impl<T: Real> Ring<T> {
         let total = sum_in_fours(&s.weights[..n]);
         let tiny = V::splat(self.params.tiny);
         let in_range = total.v.is_finite() & total.v.gt(tiny);
-        (on | !in_range, total)
+        (on | near_a_vertex(&s.r[1..=n]) | !in_range, total)
     }
 
     /// The values and gradients at `(x, y)` into `out` and `gradients` (`n x N`); `false` if
