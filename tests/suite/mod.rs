@@ -12,6 +12,7 @@ mod claims;
 mod classic;
 mod classic_independent;
 mod deform;
+mod dual_numbers;
 mod errors;
 mod fuzz_constructors;
 mod gradients;
