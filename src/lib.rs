@@ -105,5 +105,6 @@ mod book {
     chapter!(Performance, "10-performance.md");
     chapter!(Properties, "11-properties.md");
     chapter!(Verify, "12-verify.md");
+    chapter!(Derivatives, "13-derivatives.md");
     chapter!(Solutions, "solutions.md");
 }

@@ -772,3 +772,161 @@ pub fn far_field(cfg: &Config) -> Res {
         "far field: lambda_k(t u)/t at t = 1e4 against the direction, ours and mean value",
     )
 }
+
+/// The gradient of one basis function (the reflex vertex of the notched square, c = 1,
+/// beta = 1): the function with its level lines, and the magnitude of its gradient as a colour
+/// map with the gradient's direction as arrows. Measures the differentiated identities over
+/// the picture, the gradient on both sides of an edge, and around the vertex.
+pub fn gradient_field(cfg: &Config) -> Res {
+    let ts = cfg.text();
+    let v = concave_polygon_1();
+    let k = 4;
+    let e = cycle(v.len());
+    let n = v.len();
+    let coords = YanSchaefer::standard(ControlShape::polygon(v.clone())?)?;
+    let view = View::new(0.0, 0.0, 1.4, cfg.panel);
+    let px = view.px;
+    let mut ws = Workspace::new();
+    let (mut l, mut g) = (vec![0.0; n], vec![0.0; 2 * n]);
+    let mut gradient = |x: &P2| -> Option<(f64, [f64; 2], f64)> {
+        coords
+            .evaluate_with_gradients(x, &mut ws, &mut l, &mut g)
+            .ok()?;
+        // The residual of both differentiated identities, relative to max(1, |gradient|).
+        let scale = g.iter().fold(1.0f64, |m, a| m.max(a.abs()));
+        let mut res = 0.0f64;
+        for a in 0..2 {
+            let s: f64 = (0..n).map(|i| g[2 * i + a]).sum();
+            res = res.max(s.abs());
+            for b in 0..2 {
+                let lin: f64 = v.iter().enumerate().map(|(i, p)| p[b] * g[2 * i + a]).sum();
+                res = res.max((lin - if a == b { 1.0 } else { 0.0 }).abs());
+            }
+        }
+        Some((l[k], [g[2 * k], g[2 * k + 1]], res / scale))
+    };
+    let mut values = vec![None; px * px];
+    let mut magnitude = vec![None; px * px];
+    let (mut worst, mut largest) = (0.0f64, 0.0f64);
+    for j in 0..px {
+        for i in 0..px {
+            if let Some((lk, gk, res)) = gradient(&view.at(i, j)) {
+                let m = gk[0].hypot(gk[1]);
+                values[j * px + i] = Some(lk);
+                magnitude[j * px + i] = Some(m);
+                worst = worst.max(res);
+                largest = largest.max(m);
+            }
+        }
+    }
+    // Across the middle of edge (4, 5), and around vertex 4 at 1e-9.
+    let (a, b) = (v[4], v[5]);
+    let mid = (a + b) * 0.5;
+    let normal = p2(-(b - a)[1], (b - a)[0]).normalize();
+    let mut side = |s: f64| {
+        gradient(&(mid + normal * s))
+            .map(|r| r.1)
+            .ok_or("no gradient next to the edge")
+    };
+    let (inside, outside) = (side(1e-9)?, side(-1e-9)?);
+    let mut around = Vec::new();
+    for s in 0..8 {
+        let t = 2.0 * PI * s as f64 / 8.0;
+        if let Some((_, gk, _)) = gradient(&(a + p2(t.cos(), t.sin()) * 1e-9)) {
+            around.push(gk);
+        }
+    }
+    let spread = around
+        .iter()
+        .flat_map(|p| around.iter().map(move |q| (p[0] - q[0]).hypot(p[1] - q[1])))
+        .fold(0.0f64, f64::max);
+    record(
+        cfg,
+        &[
+            format!(
+                "gradient of lambda_{k} (notched square, c = 1, beta = 1) on a {px} x {px} grid: largest |grad| {largest:.3}; \
+                 worst residual of sum grad = 0 and sum P grad^T = I: {worst:.1e} (relative to max(1, |grad|))"
+            ),
+            format!(
+                "  across the middle of edge (4, 5) at +-1e-9: grad lambda_{k} = ({:.9}, {:.9}) inside, ({:.9}, {:.9}) outside: \
+                 difference {:.1e} (continuous across the edge)",
+                inside[0], inside[1], outside[0], outside[1],
+                (inside[0] - outside[0]).hypot(inside[1] - outside[1])
+            ),
+            format!(
+                "  around vertex {k} at 1e-9 in 8 directions: |grad| from {:.6} to {:.6}, largest difference between directions {spread:.1e}",
+                around.iter().map(|p| p[0].hypot(p[1])).fold(f64::INFINITY, f64::min),
+                around.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max),
+            ),
+        ],
+    )?;
+
+    // Left: the function with its level lines. Right: |grad| with arrows of the direction.
+    let (bscale, bticks) = crate::scenes::basis_scale();
+    let mut left = field_image(px, &values, &bscale, ts);
+    draw_edges(&mut left, view, &v, &e, Some(k));
+    let mscale = Scale::new(0.0, 4.0, 0.25);
+    let mut right = field_image(px, &magnitude, &mscale, ts);
+    let cells = 13;
+    let cell = px as f64 / cells as f64;
+    for cj in 0..cells {
+        for ci in 0..cells {
+            let (i, j) = (
+                ((ci as f64 + 0.5) * cell) as usize,
+                ((cj as f64 + 0.5) * cell) as usize,
+            );
+            let Some((_, gk, _)) = gradient(&view.at(i, j)) else {
+                continue;
+            };
+            let m = gk[0].hypot(gk[1]);
+            if m < 1e-3 {
+                continue;
+            }
+            // Pixel y points down.
+            let (dx, dy) = (gk[0] / m, -gk[1] / m);
+            let half = 0.38 * cell;
+            let (c0, c1) = (i as f64 + 0.5, j as f64 + 0.5);
+            let (p, q) = (
+                (c0 - dx * half, c1 - dy * half),
+                (c0 + dx * half, c1 + dy * half),
+            );
+            let head = (0.3 * cell).max(3.0);
+            right.arrow(p, q, 0.9 * ts + 1.0, head + 1.0, WHITE);
+            right.arrow(p, q, 0.9 * ts, head, INK);
+        }
+    }
+    draw_edges(&mut right, view, &v, &e, Some(k));
+    let fig = row(&[
+        with_bar(
+            cfg,
+            &titled(&left, &format!("λ_{k} (level lines every 0.05)"), ts),
+            &bscale,
+            &bticks,
+            "λ",
+        ),
+        with_bar(
+            cfg,
+            &titled(&right, &format!("|∇λ_{k}| and its direction"), ts),
+            &mscale,
+            &[0.0, 1.0, 2.0, 3.0, 4.0],
+            "|∇λ|",
+        ),
+    ]);
+    let cap = caption(
+        fig.w,
+        &[
+            "the basis function of the reflex vertex (red), notched square, c = 1, β = 1;"
+                .to_string(),
+            "right: the magnitude of its gradient (level lines every 0.25, hatched above 4)"
+                .to_string(),
+            format!("and arrows along ∇λ_{k} (all of one length: the direction only)"),
+        ],
+        ts * 0.85,
+    );
+    save(
+        cfg,
+        "gradient_basis.png",
+        &stack(&[fig, cap]),
+        "the gradient of one basis function: magnitude (colour) and direction (arrows)",
+    )
+}

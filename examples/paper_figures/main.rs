@@ -91,6 +91,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     analysis::dominant_pairs(&cfg)?;
     analysis::negative_hexagon(&cfg)?;
     analysis::far_field(&cfg)?;
+    analysis::gradient_field(&cfg)?;
     pairing_rules::figure(&cfg)?;
     Ok(())
 }
