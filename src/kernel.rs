@@ -99,23 +99,24 @@ pub(crate) fn unusable_lanes<T: Real, const N: usize>(
 
 /// The last step of a block kernel: row `i` becomes lane `i` of `acc` (one value per vertex)
 /// scaled by `scale(value, 1 / W_i, W_i)`, for every lane that is `usable`; returns the bit mask
-/// of the other lanes and of those where a coordinate is not finite.
+/// of the other lanes and of those where a coordinate is not finite. `scale` must be
+/// `value * (1 / W_i)` wherever `1 / W_i` is finite (those rows are written by [`scale_rows`]).
 #[inline(always)]
 pub(crate) fn write_rows<T: Real>(
-    rows: [&mut [T]; LANES],
+    mut rows: [&mut [T]; LANES],
     acc: &[Lanes<T>],
     total: Lanes<T>,
     usable: LaneMask,
     scale: impl Fn(T, T, T) -> T,
 ) -> u32 {
-    let mut redo = 0;
+    let inv = Lanes(total.0.map(|t| T::one() / t));
+    let fast = usable & inv.is_finite();
+    let mut redo = (!usable).bits() | scale_rows(&mut rows, acc, inv, (!fast).bits());
     for (i, row) in rows.into_iter().enumerate() {
-        if !usable.lane(i) {
-            redo |= 1 << i;
+        if !usable.lane(i) || fast.lane(i) {
             continue;
         }
-        let total = total.0[i];
-        let inv = T::one() / total;
+        let (total, inv) = (total.0[i], inv.0[i]);
         let mut ok = true;
         for (o, a) in row.iter_mut().zip(acc) {
             *o = scale(a.0[i], inv, total);
@@ -126,6 +127,43 @@ pub(crate) fn write_rows<T: Real>(
         }
     }
     redo
+}
+
+/// Row `i` = lane `i` of `acc` times `inv[i]`, for every lane not in `skip`; the lanes where a
+/// coordinate is not finite. The rows are written one after the other (a single stream of
+/// stores: interleaving the four rows' stores stalls on some sizes), `LANES` vertices at a time;
+/// `finite` sums zero exactly when every coordinate is finite.
+#[inline(always)]
+pub(crate) fn scale_rows<T: Real>(
+    rows: &mut [&mut [T]; LANES],
+    acc: &[Lanes<T>],
+    inv: Lanes<T>,
+    skip: u32,
+) -> u32 {
+    let n = acc.len();
+    let whole = n - n % LANES;
+    let mut bad = 0;
+    for (i, row) in rows.iter_mut().enumerate() {
+        if skip & (1 << i) != 0 || row.len() != n {
+            continue;
+        }
+        let inv_i = Lanes::splat(inv.0[i]);
+        let mut finite = Lanes::zero();
+        let (body, rest) = row.split_at_mut(whole);
+        for (out, from) in body.chunks_exact_mut(LANES).zip(acc.chunks_exact(LANES)) {
+            let s = Lanes(std::array::from_fn(|j| from[j].0[i])) * inv_i;
+            finite = finite + s.nan_unless_finite();
+            out.copy_from_slice(&s.0);
+        }
+        for (j, (out, from)) in rest.iter_mut().zip(&acc[whole..]).enumerate() {
+            *out = from.0[i] * inv_i.0[j];
+            finite.0[j] += Lanes::splat(*out).nan_unless_finite().0[j];
+        }
+        if finite.0.iter().any(|f| *f != T::zero()) {
+            bad |= 1 << i;
+        }
+    }
+    bad
 }
 
 /// [`run_blocks`] as an operation for `pulp`'s dispatch.

@@ -70,22 +70,6 @@ impl<T: Real> Power<T> {
         }
     }
 
-    /// `x^self` for every `x`, in place, with the exponent's case decided once, outside the
-    /// loop (inside it, the compiler may evaluate `powf` for every case).
-    #[inline(always)]
-    pub(crate) fn apply_each<'a, V: Num<Scalar = T> + 'a>(
-        self,
-        xs: impl Iterator<Item = &'a mut V>,
-    ) {
-        match self {
-            Power::Zero => xs.for_each(|x| *x = V::one()),
-            Power::One => {}
-            Power::Two => xs.for_each(|x| *x = *x * *x),
-            Power::Integer(k) => xs.for_each(|x| *x = x.powi(k)),
-            Power::Real(e) => xs.for_each(|x| *x = x.powf(e)),
-        }
-    }
-
     /// The exponent as a number.
     pub(crate) fn value(self) -> T {
         match self {

@@ -74,12 +74,6 @@ pub(crate) fn offset<T: Real, V: Num<Scalar = T>>(
     }
 }
 
-/// `(X - P_a) x (X - P_b)`, twice the signed area of the triangle `(X, P_a, P_b)`.
-#[inline(always)]
-pub(crate) fn cross<V: Num>(a: Offset<V>, b: Offset<V>) -> V {
-    a.x * b.y - a.y * b.x
-}
-
 /// `(X - P_a) . (X - P_b)`.
 #[inline(always)]
 pub(crate) fn dot<V: Num>(a: Offset<V>, b: Offset<V>) -> V {

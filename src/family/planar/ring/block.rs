@@ -10,7 +10,7 @@
 
 use super::super::formulas::{corner, CornerTerms, CornerWeight, Offset, WithCornerWeight};
 use super::{sum_in_fours, Ring, View};
-use crate::kernel::BlockKernel;
+use crate::kernel::{self, BlockKernel};
 use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
 use crate::num::{Mask, Num};
 use crate::{Point, Real};
@@ -193,7 +193,7 @@ impl<T: Real> WithCornerWeight<T> for Block<'_, T> {
             ring,
             x,
             y,
-            rows,
+            mut rows,
             scratch,
         } = self;
         let v = ring.view();
@@ -234,43 +234,6 @@ impl<T: Real> WithCornerWeight<T> for Block<'_, T> {
                 inv.0[i] = T::one() / total;
             }
         }
-        redo | scale_rows(rows, acc, inv, redo)
+        redo | kernel::scale_rows(&mut rows, acc, inv, redo)
     }
-}
-
-/// Row `i` = lane `i` of `acc` times `inv[i]`, for every lane not in `redo`; the lanes where a
-/// coordinate is not finite. The rows are written one after the other (a single stream of
-/// stores: interleaving the four rows' stores stalls on some sizes), `LANES` vertices at a time;
-/// `finite` sums zero exactly when every coordinate is finite.
-#[inline(always)]
-fn scale_rows<T: Real>(
-    mut rows: [&mut [T]; LANES],
-    acc: &[Lanes<T>],
-    inv: Lanes<T>,
-    redo: u32,
-) -> u32 {
-    let n = acc.len();
-    let whole = n - n % LANES;
-    let mut bad = 0;
-    for (i, row) in rows.iter_mut().enumerate() {
-        if redo & (1 << i) != 0 {
-            continue;
-        }
-        let inv_i = Lanes::splat(inv.0[i]);
-        let mut finite = Lanes::zero();
-        let (body, rest) = row.split_at_mut(whole);
-        for (out, from) in body.chunks_exact_mut(LANES).zip(acc.chunks_exact(LANES)) {
-            let s = Lanes(std::array::from_fn(|j| from[j].0[i])) * inv_i;
-            finite = finite + s.nan_unless_finite();
-            out.copy_from_slice(&s.0);
-        }
-        for (j, (out, from)) in rest.iter_mut().zip(&acc[whole..]).enumerate() {
-            *out = from.0[i] * inv_i.0[j];
-            finite.0[j] += Lanes::splat(*out).nan_unless_finite().0[j];
-        }
-        if finite.0.iter().any(|f| *f != T::zero()) {
-            bad |= 1 << i;
-        }
-    }
-    bad
 }
