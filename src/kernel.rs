@@ -166,6 +166,88 @@ pub(crate) fn scale_rows<T: Real>(
     bad
 }
 
+/// Where a pass puts one value per vertex: `put(k, v)` stores vertex `k`'s value (for one
+/// point, a slice; for a block, lane `i` into row `i`: [`BlockRows`]).
+pub(crate) trait RowSink<V> {
+    /// Stores vertex `k`'s value.
+    fn put(&mut self, k: usize, v: V);
+}
+
+impl<T: Copy> RowSink<T> for [T] {
+    #[inline(always)]
+    fn put(&mut self, k: usize, v: T) {
+        self[k] = v;
+    }
+}
+
+/// The four rows of a block, each exactly `n` long, as a [`RowSink`]: lane `i` of a value goes
+/// to row `i`, so a kernel writes its unnormalized values straight into the rows and
+/// [`BlockRows::normalize`] scales each row in place with contiguous loads and stores.
+pub(crate) struct BlockRows<'a, T>([&'a mut [T]; LANES]);
+
+impl<'a, T: Real> BlockRows<'a, T> {
+    /// The rows, cut to `n` values (the caller checked that they have `n`).
+    #[inline(always)]
+    pub(crate) fn new(rows: [&'a mut [T]; LANES], n: usize) -> Self {
+        Self(rows.map(|r| &mut r[..n]))
+    }
+
+    /// Row `i` scaled by `scale(value, 1 / W_i, W_i)` in place, for every lane that is
+    /// `usable`; returns the bit mask of the other lanes and of those where a coordinate is not
+    /// finite. `scale` must be `value * (1 / W_i)` wherever `1 / W_i` is finite (those rows are
+    /// scaled `LANES` values at a time).
+    #[inline(always)]
+    pub(crate) fn normalize(
+        self,
+        total: Lanes<T>,
+        usable: LaneMask,
+        scale: impl Fn(T, T, T) -> T,
+    ) -> u32 {
+        let mut redo = 0;
+        for (i, row) in self.0.into_iter().enumerate() {
+            if !usable.lane(i) {
+                redo |= 1 << i;
+                continue;
+            }
+            let total = total.0[i];
+            let inv = T::one() / total;
+            if !inv.is_finite() {
+                let mut ok = true;
+                for o in row.iter_mut() {
+                    *o = scale(*o, inv, total);
+                    ok &= o.is_finite();
+                }
+                redo |= u32::from(!ok) << i;
+                continue;
+            }
+            let inv_l = Lanes::splat(inv);
+            let mut finite = Lanes::zero();
+            let (body, rest) = row.as_chunks_mut::<LANES>();
+            for chunk in body {
+                let s = Lanes(*chunk) * inv_l;
+                finite = finite + s.nan_unless_finite();
+                *chunk = s.0;
+            }
+            let mut ok = finite.0.iter().all(|f| *f == T::zero());
+            for o in rest {
+                *o *= inv;
+                ok &= o.is_finite();
+            }
+            redo |= u32::from(!ok) << i;
+        }
+        redo
+    }
+}
+
+impl<T: Real> RowSink<Lanes<T>> for BlockRows<'_, T> {
+    #[inline(always)]
+    fn put(&mut self, k: usize, v: Lanes<T>) {
+        for (row, x) in self.0.iter_mut().zip(v.0) {
+            row[k] = x;
+        }
+    }
+}
+
 /// [`run_blocks`] as an operation for `pulp`'s dispatch.
 struct Rows<'a, K, T: Real, const N: usize, F> {
     kernel: &'a K,

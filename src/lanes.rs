@@ -87,10 +87,6 @@ impl Mask for LaneMask {
     fn splat(value: bool) -> Self {
         Self::new([value; LANES])
     }
-    #[inline(always)]
-    fn all(self) -> bool {
-        self.bits() == ALL_LANES
-    }
 }
 
 impl<T: Real> Lanes<T> {

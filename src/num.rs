@@ -21,19 +21,12 @@ pub(crate) trait Mask:
 {
     /// The same answer for every point.
     fn splat(value: bool) -> Self;
-    /// Whether the answer is true for every point (a branch the block kernels take when no
-    /// lane needs the slower alternative).
-    fn all(self) -> bool;
 }
 
 impl Mask for bool {
     #[inline(always)]
     fn splat(value: bool) -> Self {
         value
-    }
-    #[inline(always)]
-    fn all(self) -> bool {
-        self
     }
 }
 
@@ -161,46 +154,44 @@ impl<T: Real> Num for T {
     }
 }
 
-/// The range of products [`reciprocals`] takes its fast way for: `|a_0 a_1|` and `|a_2 a_3|`
-/// within `[1 / hi, hi]` with `hi = sqrt(largest finite) / 16` (`2^508` in `f64`, `2^60` in
-/// `f32`), so that their product, its reciprocal and every partial product stay normal and
-/// finite (`2^-1016 .. 2^1016` in `f64`).
+/// The range of values [`reciprocals`] takes: `[1 / hi, hi]` with
+/// `hi = largest finite^(1/4) / 16` (`2^252` in `f64`, `2^28` in `f32`), so that a product of
+/// up to four of them, its reciprocal and every partial product stay normal and finite
+/// (within `2^-1008 .. 2^1008` in `f64`).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct ProductRange<T> {
-    lo: T,
     hi: T,
 }
 
 impl<T: Real> ProductRange<T> {
     /// The range for `T`.
     pub(crate) fn new() -> Self {
-        let hi = crate::tolerance::largest_finite::<T>().sqrt() / crate::cast::<T>(16.0);
+        let quarter = crate::tolerance::largest_finite::<T>().sqrt().sqrt();
         Self {
-            lo: T::one() / hi,
-            hi,
+            hi: quarter / crate::cast::<T>(16.0),
         }
+    }
+    /// The smallest magnitude in the range.
+    pub(crate) fn lo(self) -> T {
+        T::one() / self.hi
+    }
+    /// The largest magnitude in the range.
+    pub(crate) fn hi(self) -> T {
+        self.hi
     }
 }
 
 /// `1 / a_k` for four numbers with one division: `r = 1 / ((a_0 a_1) (a_2 a_3))`, then
 /// `1 / a_0 = (r a_2 a_3) a_1` and so on (three multiplications per value instead of a
-/// division; each result within about two units in the last place of `1 / a_k`). Where a
-/// partial product leaves `range` (or is zero or not finite) that value is divided directly.
-/// Every path that needs these reciprocals calls this, so they agree bit for bit; a dual number
-/// differentiates it like any product.
+/// division; each result within about two units in the last place of `1 / a_k`). The caller
+/// makes sure every `|a_k|` is within [`ProductRange`] (else a result may have overflowed or
+/// lost its precision). Every path that needs these reciprocals calls this, so they agree bit
+/// for bit; a dual number differentiates it like any product.
 #[inline(always)]
-pub(crate) fn reciprocals<V: Num>(a: [V; 4], range: ProductRange<V::Scalar>) -> [V; 4] {
+pub(crate) fn reciprocals<V: Num>(a: [V; 4]) -> [V; 4] {
     let p01 = a[0] * a[1];
     let p23 = a[2] * a[3];
     let r = V::one() / (p01 * p23);
     let (r01, r23) = (r * p23, r * p01);
-    let fast = [r01 * a[1], r01 * a[0], r23 * a[3], r23 * a[2]];
-    let (lo, hi) = (V::splat(range.lo), V::splat(range.hi));
-    let (m01, m23) = (p01.abs(), p23.abs());
-    let safe = m01.ge(lo) & m01.le(hi) & m23.ge(lo) & m23.le(hi);
-    if safe.all() {
-        fast
-    } else {
-        std::array::from_fn(|k| V::select(safe, fast[k], V::one() / a[k]))
-    }
+    [r01 * a[1], r01 * a[0], r23 * a[3], r23 * a[2]]
 }

@@ -6,7 +6,7 @@ use super::{
 };
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
-use crate::kernel::{self, run_blocks, BlockKernel};
+use crate::kernel::{self, run_blocks, BlockKernel, BlockRows, RowSink};
 use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
 use crate::located::Location;
 use crate::num::{reciprocals, Mask, Num, ProductRange};
@@ -59,7 +59,8 @@ struct VertexData<T> {
     /// `P_k`.
     px: T,
     py: T,
-    /// Edge `k`: `P_{k+1} - P_k`, and `16 eps |e|^2`: a doubled area `|A2_k|` above this
+    /// Edge `k`: `P_{k+1} - P_k`, and the larger of `16 eps |e|^2` and the smallest area that
+    /// [`reciprocals`] takes ([`ProductRange`]): a doubled area `|A2_k|` above `16 eps |e|^2`
     /// leaves the point off the edge (and off the line through it, where the poles are) by
     /// far more than rounding, so that [`on_edge`] cannot hold.
     ex: T,
@@ -72,81 +73,158 @@ struct VertexData<T> {
     corner: T,
 }
 
-/// The weights' first pass, per edge `k` and vertex `k` of the point `(xs, ys)` (scaled): the
-/// doubled area `A2_k = 2 A_k = (P_{k+1} - P_k) x (X - P_k)` into `a` and, when `with_c`,
-/// `c_k = r_k^alpha` into `c` and `B2_k = 2 B_k = (X - P_{k-1}) x (P_{k+1} - P_{k-1})` into
-/// `b`; returns the mask of points near an edge's line (`|A2_k| <= near_k`, see
-/// [`VertexData::near`]).
+/// The per-edge and per-vertex values of the first pass, `n` each.
+struct FirstPass<'a, V> {
+    /// `A2_k = 2 A_k = (P_{k+1} - P_k) x (X - P_k)`, the doubled area of `(X, P_k, P_{k+1})`.
+    a: &'a mut [V],
+    /// `1 / A2_k`.
+    q: &'a mut [V],
+    /// `c_k = r_k^alpha` and `B2_k = 2 B_k = (X - P_{k-1}) x (P_{k+1} - P_{k-1})` (unless
+    /// `alpha = 0`).
+    c: &'a mut [V],
+    b: &'a mut [V],
+}
+
+impl<'a, V> FirstPass<'a, V> {
+    /// The first pass's arrays, from `4 n` values of scratch.
+    fn split(scratch: &'a mut [V], n: usize) -> Self {
+        let (a, rest) = scratch.split_at_mut(n);
+        let (q, rest) = rest.split_at_mut(n);
+        let (c, b) = rest.split_at_mut(n);
+        Self {
+            a,
+            q,
+            c,
+            b: &mut b[..n],
+        }
+    }
+}
+
+/// Edge `k`'s doubled area `A2_k` and, when `WITH_C`, vertex `k`'s `c_k` and `B2_k`, from
+/// `D_k = X - P_k` and `D_{k-1}`.
 #[inline(always)]
-fn areas<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
+fn edge_terms<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
+    g: &VertexData<T>,
+    power: Power<T>,
+    (dx, dy): (V, V),
+    (px, py): (V, V),
+) -> (V, V, V) {
+    let area = V::splat(g.ex) * dy - V::splat(g.ey) * dx;
+    if !WITH_C {
+        return (area, V::one(), V::zero());
+    }
+    let s = dx * dx + dy * dy;
+    let c = match power {
+        Power::Zero => V::one(),
+        Power::Two => s,
+        Power::One => s.sqrt(),
+        _ => power.apply(s.sqrt()),
+    };
+    (area, c, px * V::splat(g.ky) - py * V::splat(g.kx))
+}
+
+/// Edge `k` of the first pass ([`edge_terms`], with `D_{k-1}` in `prev`, moved on to `D_k`):
+/// its `c_k` and `B2_k` into `f`, whether its area is of unusual size into `unusual`; its area.
+#[inline(always)]
+fn first_edge<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
+    (g, k): (&VertexData<T>, usize),
+    power: Power<T>,
+    (xs, ys, hi): (V, V, V),
+    (prev, unusual): (&mut (V, V), &mut V::Mask),
+    (c, b): (&mut [V], &mut [V]),
+) -> V {
+    let d = (xs - V::splat(g.px), ys - V::splat(g.py));
+    let (area, ck, bk) = edge_terms::<T, V, WITH_C>(g, power, d, *prev);
+    let size = area.abs();
+    *unusual = *unusual | size.le(V::splat(g.near)) | size.gt(hi);
+    if WITH_C {
+        (c[k], b[k]) = (ck, bk);
+    }
+    *prev = d;
+    area
+}
+
+/// The first pass for the point `(xs, ys)` (scaled), four edges at a time with one division
+/// for their `1 / A2` ([`reciprocals`]; the last `n % 4` by division); returns the mask of
+/// points with an area of unusual size: `|A2_k| <= near_k` (near an edge's line, or too small
+/// for [`reciprocals`], see [`VertexData::near`]) or above `hi`. Their `1 / A2` are not
+/// reliable (the caller divides).
+#[inline(always)]
+fn first_pass<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
     geometry: &[VertexData<T>],
     power: Power<T>,
     (xs, ys): (V, V),
-    [a, c, b]: [&mut [V]; 3],
+    hi: T,
+    f: &mut FirstPass<'_, V>,
 ) -> V::Mask {
     let n = geometry.len();
-    let mut near = V::Mask::splat(false);
+    let (a, q) = (&mut f.a[..n], &mut f.q[..n]);
+    let (c, b) = (&mut f.c[..n], &mut f.b[..n]);
+    let mut unusual = V::Mask::splat(false);
     let last = &geometry[n - 1];
-    let (mut px, mut py) = (xs - V::splat(last.px), ys - V::splat(last.py));
-    for (k, g) in geometry.iter().enumerate() {
-        let (dx, dy) = (xs - V::splat(g.px), ys - V::splat(g.py));
-        let area = V::splat(g.ex) * dy - V::splat(g.ey) * dx;
-        near = near | area.abs().le(V::splat(g.near));
-        a[k] = area;
-        if WITH_C {
-            let s = dx * dx + dy * dy;
-            c[k] = match power {
-                Power::Zero => V::one(),
-                Power::Two => s,
-                Power::One => s.sqrt(),
-                _ => power.apply(s.sqrt()),
-            };
-            b[k] = px * V::splat(g.ky) - py * V::splat(g.kx);
+    let mut prev = (xs - V::splat(last.px), ys - V::splat(last.py));
+    let point = (xs, ys, V::splat(hi));
+    let whole = n - n % 4;
+    for k in (0..whole).step_by(4) {
+        let mut group = [V::zero(); 4];
+        for (j, area) in group.iter_mut().enumerate() {
+            let state = (&mut prev, &mut unusual);
+            *area = first_edge::<T, V, WITH_C>(
+                (&geometry[k + j], k + j),
+                power,
+                point,
+                state,
+                (&mut *c, &mut *b),
+            );
         }
-        (px, py) = (dx, dy);
+        a[k..k + 4].copy_from_slice(&group);
+        q[k..k + 4].copy_from_slice(&reciprocals(group));
     }
-    near
+    for k in whole..n {
+        let state = (&mut prev, &mut unusual);
+        let area =
+            first_edge::<T, V, WITH_C>((&geometry[k], k), power, point, state, (&mut *c, &mut *b));
+        (a[k], q[k]) = (area, V::one() / area);
+    }
+    unusual
 }
 
-/// `1 / A2_k` of every edge into `q`, four at a time with one division ([`reciprocals`]), the
-/// last `n % 4` by division.
+/// Vertex `k`'s weight (with `p = k - 1` and `nx = k + 1`, cyclically) of [`weights`].
 #[inline(always)]
-fn inverse_areas<T: Real, V: Num<Scalar = T>>(a: &[V], q: &mut [V], range: ProductRange<T>) {
-    let (groups, rest) = a.as_chunks::<4>();
-    let (q_groups, q_rest) = q.as_chunks_mut::<4>();
-    for (g, out) in groups.iter().zip(q_groups) {
-        *out = reciprocals(*g, range);
-    }
-    for (x, out) in rest.iter().zip(q_rest) {
-        *out = V::one() / *x;
-    }
+fn vertex_weight<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
+    geometry: &[VertexData<T>],
+    f: &FirstPass<'_, V>,
+    (k, p, nx): (usize, usize, usize),
+) -> V {
+    let numerator = if WITH_C {
+        f.c[nx] * f.a[p] + f.c[k] * f.b[k] + f.c[p] * f.a[k]
+    } else {
+        V::splat(geometry[k].corner)
+    };
+    numerator * f.q[p] * f.q[k]
 }
 
 /// The weights `w_k = N_k / (A2_{k-1} A2_k)` (half of Eq. 3's, whose areas are not doubled)
 /// into `w`, with `N_k = c_{k+1} A2_{k-1} + c_k B2_k + c_{k-1} A2_k` (the corner's doubled area
-/// when `c = 1`), from the first pass and the reciprocals `q`; their sum.
+/// when `c = 1`), from the first pass; their sum.
 #[inline(always)]
 fn weights<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
     geometry: &[VertexData<T>],
-    [a, c, b]: [&[V]; 3],
-    q: &[V],
-    w: &mut [V],
+    f: &FirstPass<'_, V>,
+    w: &mut (impl RowSink<V> + ?Sized),
 ) -> V {
     let n = geometry.len();
-    let mut total = V::zero();
-    for k in 0..n {
-        let p = if k == 0 { n - 1 } else { k - 1 };
-        let numerator = if WITH_C {
-            let nx = if k + 1 < n { k + 1 } else { 0 };
-            c[nx] * a[p] + c[k] * b[k] + c[p] * a[k]
-        } else {
-            V::splat(geometry[k].corner)
-        };
-        let weight = numerator * q[p] * q[k];
-        w[k] = weight;
+    let first = vertex_weight::<T, V, WITH_C>(geometry, f, (0, n - 1, 1));
+    w.put(0, first);
+    let mut total = first;
+    for k in 1..n - 1 {
+        let weight = vertex_weight::<T, V, WITH_C>(geometry, f, (k, k - 1, k + 1));
+        w.put(k, weight);
         total = total + weight;
     }
-    total
+    let last = vertex_weight::<T, V, WITH_C>(geometry, f, (n - 1, n - 2, 0));
+    w.put(n - 1, last);
+    total + last
 }
 
 impl<T: Real> FloaterHormannKos<T> {
@@ -187,6 +265,7 @@ impl<T: Real> FloaterHormannKos<T> {
         let inv_scale = T::one() / scale;
         let p: Vec<Point<T, 2>> = vertices.iter().map(|v| v * inv_scale).collect();
         let sixteen_eps = tolerance::convex_corner::<T>();
+        let range = ProductRange::new();
         let geometry = (0..n)
             .map(|k| {
                 let (prev, next) = (p[(k + n - 1) % n], p[(k + 1) % n]);
@@ -196,7 +275,7 @@ impl<T: Real> FloaterHormannKos<T> {
                     py: p[k][1],
                     ex: e[0],
                     ey: e[1],
-                    near: sixteen_eps * e.norm_squared(),
+                    near: (sixteen_eps * e.norm_squared()).max(range.lo()),
                     kx: spread[0],
                     ky: spread[1],
                     corner: super::cross2(&(p[k] - prev), &spread),
@@ -209,7 +288,7 @@ impl<T: Real> FloaterHormannKos<T> {
             power: Power::alpha(alpha),
             inv_scale,
             geometry,
-            range: ProductRange::new(),
+            range,
         })
     }
     /// Wachspress coordinates (`alpha = 0`).
@@ -263,54 +342,53 @@ impl<T: Real> FloaterHormannKos<T> {
         Location::Off
     }
 
-    /// The first pass ([`areas`]) for the scaled point `(xs, ys)`: whether it is near an
-    /// edge's line.
+    /// The first pass ([`first_pass`]) for the scaled point `(xs, ys)`: the points with an
+    /// area of unusual size.
     #[inline(always)]
-    fn first_pass<V: Num<Scalar = T>>(&self, xs: V, ys: V, scratch: [&mut [V]; 3]) -> V::Mask {
+    fn first<V: Num<Scalar = T>>(&self, xs: V, ys: V, f: &mut FirstPass<'_, V>) -> V::Mask {
+        let (g, p, hi) = (&self.geometry, self.power, self.range.hi());
         if self.power == Power::Zero {
-            areas::<T, V, false>(&self.geometry, self.power, (xs, ys), scratch)
+            first_pass::<T, V, false>(g, p, (xs, ys), hi, f)
         } else {
-            areas::<T, V, true>(&self.geometry, self.power, (xs, ys), scratch)
+            first_pass::<T, V, true>(g, p, (xs, ys), hi, f)
         }
     }
 
     /// The weights ([`weights`]) from the first pass, into `w`; their sum.
     #[inline(always)]
-    fn weight_pass<V: Num<Scalar = T>>(&self, first: [&[V]; 3], q: &mut [V], w: &mut [V]) -> V {
-        inverse_areas(first[0], q, self.range);
+    fn weights<V: Num<Scalar = T>>(
+        &self,
+        f: &FirstPass<'_, V>,
+        w: &mut (impl RowSink<V> + ?Sized),
+    ) -> V {
         if self.power == Power::Zero {
-            weights::<T, V, false>(&self.geometry, first, q, w)
+            weights::<T, V, false>(&self.geometry, f, w)
         } else {
-            weights::<T, V, true>(&self.geometry, first, q, w)
+            weights::<T, V, true>(&self.geometry, f, w)
         }
     }
 
-    /// The homogeneous weights (scaled geometry, half of Eq. 3's) into `out` and their sum,
-    /// for a point off the boundary, from the first pass in `scratch` (`3 n` values, then `n`
-    /// of scratch); [`EvalError::Undefined`] on the line through an edge.
-    fn raw(&self, scratch: &mut [T], out: &mut [T]) -> Result<T, EvalError> {
-        let n = self.vertices.len();
-        let (first, q) = scratch.split_at_mut(3 * n);
-        let (a, rest) = first.split_at(n);
-        let (c, b) = rest.split_at(n);
-        if a.contains(&T::zero()) {
+    /// The first pass for `x`; whether `x` has an area of unusual size.
+    fn first_at<'a>(&self, x: &Point<T, 2>, scratch: &'a mut [T]) -> (FirstPass<'a, T>, bool) {
+        let mut f = FirstPass::split(scratch, self.vertices.len());
+        let unusual = self.first(x[0] * self.inv_scale, x[1] * self.inv_scale, &mut f);
+        (f, unusual)
+    }
+
+    /// For a point with an area of unusual size off the boundary: every `1 / A2_k` by
+    /// division; [`EvalError::Undefined`] on the line through an edge (`A2_k = 0`).
+    fn divide(f: &mut FirstPass<'_, T>) -> Result<(), EvalError> {
+        if f.a.contains(&T::zero()) {
             return Err(EvalError::Undefined);
         }
-        Ok(self.weight_pass([a, c, b], &mut q[..n], out))
-    }
-
-    /// The first pass for `x` into the first `3 n` values of `scratch`: whether `x` is near an
-    /// edge's line.
-    fn first_pass_at(&self, x: &Point<T, 2>, scratch: &mut [T]) -> bool {
-        let n = self.vertices.len();
-        let (xs, ys) = (x[0] * self.inv_scale, x[1] * self.inv_scale);
-        let (a, rest) = scratch.split_at_mut(n);
-        let (c, rest) = rest.split_at_mut(n);
-        self.first_pass(xs, ys, [a, c, &mut rest[..n]])
+        for (q, a) in f.q.iter_mut().zip(f.a.iter()) {
+            *q = T::one() / *a;
+        }
+        Ok(())
     }
 
     /// Splits the workspace into the offsets (`[x, y, r]` per vertex) and `4 n` scalars for
-    /// the weights' passes.
+    /// the first pass.
     fn scratch<'a>(&self, workspace: &'a mut Workspace<T, 2>) -> (&'a mut [[T; 3]], &'a mut [T]) {
         let n = self.vertices.len();
         let (_, scalars) = workspace.buffers(0, 7 * n);
@@ -331,14 +409,17 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
         workspace: &mut Workspace<T, 2>,
         out: &mut [T],
     ) -> Result<(), EvalError> {
-        let n = self.vertices.len();
-        check_query(x, out, n)?;
+        check_query(x, out, self.vertices.len())?;
         let (offsets, scratch) = self.scratch(workspace);
+        let (mut f, unusual) = self.first_at(x, scratch);
         // Only a point near an edge's line can be on the boundary.
-        if self.first_pass_at(x, scratch) && self.locate(x, scratch, offsets, out).on_boundary() {
-            return Ok(());
+        if unusual {
+            if self.locate(x, f.a, offsets, out).on_boundary() {
+                return Ok(());
+            }
+            Self::divide(&mut f)?;
         }
-        let total = self.raw(scratch, out)?;
+        let total = self.weights(&f, out);
         normalize(out, total)
     }
 
@@ -364,11 +445,14 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
     ) -> Result<T, EvalError> {
         check_query(x, out, self.vertices.len())?;
         let (offsets, scratch) = self.scratch(workspace);
-        self.first_pass_at(x, scratch);
-        if let Some(error) = self.locate(x, scratch, offsets, out).boundary_error(|v| v) {
+        let (mut f, unusual) = self.first_at(x, scratch);
+        if let Some(error) = self.locate(x, f.a, offsets, out).boundary_error(|v| v) {
             return Err(error);
         }
-        self.raw(scratch, out)?;
+        if unusual {
+            Self::divide(&mut f)?;
+        }
+        self.weights(&f, out);
         // Undo the scaling (c ~ L^alpha, numerator ~ L^2, denominator ~ L^4) and the doubled
         // areas (a factor 2, exact).
         let unit = (T::one() / self.inv_scale).powf(self.alpha - cast::<T>(2.0));
@@ -377,11 +461,11 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
 }
 
 /// [`FloaterHormannKos::evaluate`] for [`LANES`] points at once, through the same passes;
-/// lanes near an edge's line (so possibly on the boundary or at a pole), or not finite, are
-/// handed back.
+/// lanes with an area of unusual size (near an edge's line: possibly on the boundary or at a
+/// pole), or not finite, are handed back.
 impl<T: Real> BlockKernel<T, 2> for FloaterHormannKos<T> {
     fn block_scratch_len(&self) -> usize {
-        5 * self.vertices.len()
+        4 * self.vertices.len()
     }
 
     #[inline(always)]
@@ -393,23 +477,20 @@ impl<T: Real> BlockKernel<T, 2> for FloaterHormannKos<T> {
     ) -> u32 {
         let n = self.vertices.len();
         let redo = kernel::unusable_lanes(x, &rows, n);
-        if redo == ALL_LANES || scratch.len() != 5 * n {
+        if redo != 0 || scratch.len() != 4 * n {
             return ALL_LANES;
         }
-        let (a, rest) = scratch.split_at_mut(n);
-        let (c, rest) = rest.split_at_mut(n);
-        let (b, rest) = rest.split_at_mut(n);
-        let (q, w) = rest.split_at_mut(n);
+        let mut f = FirstPass::split(scratch, n);
         let xs = Lanes(x.map(|p| p[0] * self.inv_scale));
         let ys = Lanes(x.map(|p| p[1] * self.inv_scale));
-        let near = self.first_pass(xs, ys, [&mut *a, &mut *c, &mut *b]);
-        let redo = redo | near.bits();
+        let redo = self.first(xs, ys, &mut f).bits();
         if redo == ALL_LANES {
             return redo;
         }
-        let total = self.weight_pass([a, c, b], q, w);
+        let mut rows = BlockRows::new(rows, n);
+        let total = self.weights(&f, &mut rows);
         // Normalize, as `normalize` does.
         let usable = !LaneMask::from_bits(redo) & !total.eq(Lanes::zero()) & total.is_finite();
-        redo | kernel::write_rows(rows, w, total, usable, normalized)
+        redo | rows.normalize(total, usable, normalized)
     }
 }
