@@ -87,6 +87,10 @@ impl Mask for LaneMask {
     fn splat(value: bool) -> Self {
         Self::new([value; LANES])
     }
+    #[inline(always)]
+    fn any(self) -> bool {
+        self.bits() != 0
+    }
 }
 
 impl<T: Real> Lanes<T> {
@@ -172,6 +176,14 @@ impl<T: Real> Num for Lanes<T> {
     #[inline(always)]
     fn powf(self, e: T) -> Self {
         self.map(|x| <T as Num>::powf(x, e))
+    }
+    #[inline(always)]
+    fn ln(self) -> Self {
+        self.map(<T as Num>::ln)
+    }
+    #[inline(always)]
+    fn exp(self) -> Self {
+        self.map(<T as Num>::exp)
     }
     #[inline(always)]
     fn gt(self, other: Self) -> LaneMask {

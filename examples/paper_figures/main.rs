@@ -12,6 +12,7 @@
 mod analysis;
 mod construction;
 mod font;
+mod pairing_rules;
 mod plot;
 mod raster;
 mod scenes;
@@ -90,5 +91,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     analysis::dominant_pairs(&cfg)?;
     analysis::negative_hexagon(&cfg)?;
     analysis::far_field(&cfg)?;
+    pairing_rules::figure(&cfg)?;
     Ok(())
 }

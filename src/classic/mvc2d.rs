@@ -12,7 +12,7 @@ use crate::located::Location;
 use crate::num::{Mask, Num};
 use crate::shape::power_of_two_scale;
 use crate::tolerance::{self, largest_finite};
-use crate::{Point, Real};
+use crate::{cast, Point, Real};
 
 /// Mean value coordinates for a closed polygon, convex or not, on the whole plane
 /// (Hormann & Floater 2006):
@@ -27,15 +27,39 @@ use crate::{Point, Real};
 /// `(r_i r_{i+1} - D_i) / A_i` otherwise (`A_i`, `D_i`: cross and dot products of `P_i - X` and
 /// `P_{i+1} - X`); both are exact, and each is used where it does not cancel, so the coordinates
 /// stay accurate next to the edges. On an edge the edge's barycentric coordinates are returned,
-/// at a vertex the unit coordinate. For a simple polygon the weights' sum never vanishes; for a
-/// self-intersecting one it can, and such points give [`EvalError::Undefined`].
+/// at a vertex the unit coordinate.
+///
+/// Far from the polygon (beyond 16 times its size) the weights fall like the inverse square
+/// of the distance but their sum `W` like its cube, so `W = sum_i w_i` cancels; there the
+/// coordinates are computed from distances scaled by a power of two (nothing overflows) and
+/// `W` from the identity of linear precision, `sum_i w_i (P_i - c) = W (X - c)`, whichever of the
+/// two sums cancels less. They stay accurate at any distance whose coordinates are
+/// representable (beyond, [`EvalError::OutOfRange`]). Within a few thousand units in the last
+/// place of a vertex the cross products are taken from the nearer end of each edge. For a
+/// simple polygon the weights' sum never vanishes; for a self-intersecting one it can, and such
+/// points give [`EvalError::Undefined`].
 #[derive(Clone, Debug)]
 pub struct MeanValue2d<T: Real> {
     vertices: Vec<Point<T, 2>>,
     /// `(P_{i+1} - P_i) / L`, precomputed so no cross product cancels far away.
     edges: Vec<Point<T, 2>>,
+    /// `(P_i - c) / L`, with `c` the centroid of the vertices: for `W` far away.
+    centred: Vec<Point<T, 2>>,
     inv_scale: T,
 }
+
+/// From this smallest distance to a vertex on (in units of the polygon's size, a power of two
+/// within a factor 2 of its largest coordinate spread), the coordinates are computed by
+/// [`MeanValue2d::far`]: up to here the plain sum of the weights loses at most about 5 bits to
+/// cancellation.
+const FAR: f64 = 16.0;
+
+/// Below this smallest distance to a vertex, in units of the machine epsilon times the size
+/// (`2^12 eps`: 2^-40 in f64), the point is also for [`MeanValue2d::far`], which takes each
+/// cross product `A_i` from the nearer end of its edge: from the farther end its rounding
+/// (about `eps |e|^2`) exceeds its value (`|e|` times the distance) within a few units in the
+/// last place of the vertex, and a weight can vanish.
+const NEAR: f64 = 4096.0;
 
 /// `tan(alpha_i / 2)` for the edge `e = P_j - P_i` from the offsets `di = X - P_i`,
 /// `dj = X - P_j` (one division: numerator and denominator are chosen first), and whether `X`
@@ -74,9 +98,12 @@ impl<T: Real> MeanValue2d<T> {
         let edges = (0..n)
             .map(|i| (vertices[(i + 1) % n] - vertices[i]) / scale)
             .collect();
+        let centre = vertices.iter().map(|v| v / scale).sum::<Point<T, 2>>() / cast::<T>(n as f64);
+        let centred = vertices.iter().map(|v| v / scale - centre).collect();
         Ok(Self {
             vertices,
             edges,
+            centred,
             inv_scale: T::one() / scale,
         })
     }
@@ -85,18 +112,22 @@ impl<T: Real> MeanValue2d<T> {
         &self.vertices
     }
 
-    /// The weights (scaled geometry, each multiplied by `r_min`) into `out` and their sum, or
-    /// the boundary coordinates in `out` and where the point is.
+    /// The weights (scaled geometry, each multiplied by `r_min`) into `out`, their sum and
+    /// `r_min`; or the boundary coordinates in `out` and where the point is; or `None` when a
+    /// distance overflows (the point is for [`Self::far`]).
     fn compute(
         &self,
         x: &Point<T, 2>,
         offsets: &mut [[T; 3]],
         tans: &mut [T],
         out: &mut [T],
-    ) -> Result<(T, T), Location> {
+    ) -> Result<Option<(T, T)>, Location> {
         let n = self.vertices.len();
         if let Some(vertex) = polygon_offsets(&self.vertices, self.inv_scale, x, offsets, out) {
             return Err(vertex);
+        }
+        if offsets.iter().any(|o| !o[2].is_finite()) {
+            return Ok(None);
         }
         let offsets = &*offsets;
         let rmin = offsets
@@ -117,7 +148,106 @@ impl<T: Real> MeanValue2d<T> {
             out[i] = w;
             total += w;
         }
-        Ok((total, rmin))
+        Ok(Some((total, rmin)))
+    }
+
+    /// The coordinates at `x` off the boundary (which [`Self::compute`] has ruled out), for
+    /// points far away, next to a vertex, or where the plain sum of the weights failed: the
+    /// same half-angle tangents from the differences `X - P_i` divided by a power of two `s`
+    /// near their size (so no square overflows or underflows), each cross product from the
+    /// nearer end of its edge, the weights times the smallest distance (as in `compute`), and
+    /// `W` from the better-conditioned of `sum_i w_i` and `sum_i w_i (P_i - c).u / |X - c|` (`u`
+    /// the direction of `X - c`; the identity `sum_i w_i (P_i - X) = 0` of linear precision),
+    /// which does not cancel far away. A point on an edge to rounding gets its coordinates.
+    ///
+    /// In these units the cross product of an edge (in units of `L`) with `(X - P_i) / s` is
+    /// `A_i` divided by `ratio = L / s`; the tangents are kept divided by `ratio` as well (they
+    /// fall like `L / |X|`), which every weight then shares, and the second sum has the factor
+    /// once more, written out.
+    fn far(
+        &self,
+        x: &Point<T, 2>,
+        offsets: &mut [[T; 3]],
+        tans: &mut [T],
+        out: &mut [T],
+    ) -> Result<(), EvalError> {
+        let n = self.vertices.len();
+        let mut largest = T::zero();
+        for (o, v) in offsets.iter_mut().zip(&self.vertices) {
+            let (dx, dy) = (x[0] - v[0], x[1] - v[1]);
+            largest = largest.max(dx.abs()).max(dy.abs());
+            *o = [dx, dy, T::zero()];
+        }
+        if !largest.is_finite() || largest == T::zero() {
+            return Err(EvalError::OutOfRange);
+        }
+        let inv_s = T::one() / power_of_two_near(largest);
+        // L / s, with L = 1 / inv_scale: both powers of two, so exact unless out of range.
+        let ratio = inv_s / self.inv_scale;
+        let mut rmin = largest_finite::<T>();
+        for o in offsets.iter_mut() {
+            let (dx, dy) = (o[0] * inv_s, o[1] * inv_s);
+            let r = (dx * dx + dy * dy).sqrt();
+            rmin = rmin.min(r);
+            *o = [dx, dy, r];
+        }
+        let offsets = &*offsets;
+        let on_edge = tolerance::on_facet::<T>();
+        for (i, (tan, e)) in tans.iter_mut().zip(&self.edges).enumerate() {
+            let j = (i + 1) % n;
+            let (di, dj) = (at(offsets, i), at(offsets, j));
+            // e x (X - P_i) = e x (X - P_j): from the nearer end it keeps its digits there.
+            let near = if dj.r < di.r { dj } else { di };
+            let edge_cross = e[0] * near.y - e[1] * near.x; // A_i / ratio
+            let d = dot(di, dj);
+            let rr = di.r * dj.r;
+            *tan = if d >= T::zero() {
+                edge_cross / (rr + d)
+            } else {
+                let a = edge_cross * ratio;
+                if a.abs() <= on_edge * rr {
+                    edge_coordinates(out, (i, j), (di, dj));
+                    return Ok(());
+                }
+                (rr - d) / a / ratio
+            };
+        }
+        let (mut plain, mut plain_abs) = (T::zero(), T::zero());
+        for i in 0..n {
+            let w = weight(tans[(i + n - 1) % n], tans[i], offsets[i][2], rmin);
+            out[i] = w;
+            plain += w;
+            plain_abs += w.abs();
+        }
+        // X - c in the same units, from the first vertex: (X - P_0) / s + (P_0 - c) / s.
+        let e = Point::<T, 2>::new(offsets[0][0], offsets[0][1]) + self.centred[0] * ratio;
+        let distance = e.norm();
+        let total = if distance > T::zero() && distance.is_finite() {
+            let u = e / distance;
+            let (mut moment, mut moment_abs) = (T::zero(), T::zero());
+            for (w, c) in out.iter().zip(&self.centred) {
+                let t = *w * c.dot(&u);
+                moment += t;
+                moment_abs += t.abs();
+            }
+            // The sum whose terms cancel less (condition number sum |t| / |sum t|).
+            if moment_abs * plain.abs() < plain_abs * moment.abs() {
+                moment * ratio / distance
+            } else {
+                plain
+            }
+        } else {
+            plain
+        };
+        // Off the boundary W does not vanish (simple polygon): a coordinate that overflows is
+        // out of range.
+        normalize(out, total).map_err(|e| {
+            if total != T::zero() && total.is_finite() {
+                EvalError::OutOfRange
+            } else {
+                e
+            }
+        })
     }
 
     /// Splits the workspace into the offsets (`[x, y, r]` per vertex) and the tangents.
@@ -145,7 +275,12 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
         let (offsets, tans) = self.scratch(workspace);
         match self.compute(x, offsets, tans, out) {
             Err(_) => Ok(()),
-            Ok((total, _)) => normalize(out, total),
+            Ok(Some((total, rmin)))
+                if rmin <= cast::<T>(FAR) && rmin >= cast::<T>(NEAR) * T::default_epsilon() =>
+            {
+                normalize(out, total).or_else(|_| self.far(x, offsets, tans, out))
+            }
+            Ok(_) => self.far(x, offsets, tans, out),
         }
     }
 
@@ -174,13 +309,15 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
             Err(location) => Err(location
                 .boundary_error(|v| v)
                 .unwrap_or(EvalError::Undefined)),
-            Ok((_, rmin)) => Ok(rescale(out, self.inv_scale / rmin)),
+            Ok(Some((_, rmin))) => Ok(rescale(out, self.inv_scale / rmin)),
+            Ok(None) => Err(EvalError::OutOfRange),
         }
     }
 }
 
 /// [`MeanValue2d::compute`] and the normalization for [`LANES`] points at once, through the
-/// same formulas; lanes at a vertex, on an edge, at a pole or not finite are handed back.
+/// same formulas; lanes at a vertex, on an edge, at a pole, not finite, far away or next to a
+/// vertex (for [`MeanValue2d::far`]) are handed back.
 impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
     fn block_scratch_len(&self) -> usize {
         polygon_block_len(self.vertices.len())
@@ -224,9 +361,27 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
             previous = t;
         }
         // Normalize, as `normalize` does.
+        let near = cast::<T>(NEAR) * T::default_epsilon();
         let usable = !(LaneMask::from_bits(redo) | at_vertex | on_edge)
             & !total.eq(Lanes::zero())
-            & total.is_finite();
+            & total.is_finite()
+            & rmin.le(Lanes::splat(cast::<T>(FAR)))
+            & rmin.ge(Lanes::splat(near));
         redo | kernel::write_rows(rows, weights, total, usable, normalized)
+    }
+}
+
+/// A power of two within a factor 2 of `v` (finite, positive).
+pub(super) fn power_of_two_near<T: Real>(v: T) -> T {
+    let two = cast::<T>(2.0);
+    let exponent: f64 = v.log2().floor().to_subset().unwrap_or(0.0);
+    let p = two.powi(exponent as i32);
+    // log2 may round across a power of two; one step fixes it.
+    if p > v {
+        p / two
+    } else if p * two <= v {
+        p * two
+    } else {
+        p
     }
 }
