@@ -84,14 +84,6 @@ pub(crate) fn convex_corner<T: Real>() -> T {
     T::default_epsilon() * cast::<T>(16.0)
 }
 
-/// `1e-6` (radians): a convex polygon's turning angles add up to `2 pi`; a sum this far from it
-/// means the polygon winds more than once. Any error far below the gap to `4 pi` would do; the
-/// value only has to exceed the `n` rounding errors of the `atan2` terms.
-#[inline]
-pub(crate) fn winding<T: Real>() -> T {
-    cast::<T>(1e-6)
-}
-
 /// `8 eps` (relative to `|normal| * size` of a triangle): a point whose determinant with a
 /// triangle of a 3D mean value cage is this small lies **in the triangle's plane** (within the
 /// rounding of the determinant's three products).

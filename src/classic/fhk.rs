@@ -9,7 +9,7 @@ use crate::error::{EvalError, ShapeError};
 use crate::kernel::{self, run_blocks, BlockKernel, BlockRows, RowSink};
 use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
 use crate::located::Location;
-use crate::num::{reciprocals, Mask, Num, ProductRange};
+use crate::num::{reciprocals, Num, ProductRange};
 use crate::power::Power;
 use crate::shape::power_of_two_scale;
 use crate::tolerance;
@@ -41,6 +41,178 @@ pub struct FloaterHormannKos<T: Real> {
     /// Per vertex and edge, scaled to unit size.
     geometry: Vec<VertexData<T>>,
     range: ProductRange<T>,
+    /// The centre of the scaled polygon's bounding box, and the box's diagonal.
+    centre: (T, T),
+    diagonal: T,
+    /// `(2 diagonal)^2`: a point farther than `2 diagonal` from the last vertex takes
+    /// [`robust_weights`].
+    far2: T,
+    /// `1` for a counter-clockwise polygon, `-1` for a clockwise one: the sign of every `A_k`
+    /// inside.
+    side: T,
+}
+
+/// The largest power of two not above `x` (positive and finite), found without rounding.
+fn power_of_two_below<T: Real>(x: T) -> T {
+    let two = cast::<T>(2.0);
+    let big = cast::<T>(1152921504606846976.0); // 2^60
+    let mut s = T::one();
+    while x >= s * big {
+        s *= big;
+    }
+    while x < s / big {
+        s /= big;
+    }
+    while x >= s * two {
+        s *= two;
+    }
+    while x < s {
+        s /= two;
+    }
+    s
+}
+
+/// What [`robust_weights`] found.
+enum Robust<T> {
+    /// The weights times a common factor (in `out`): their sum and the factor.
+    Weights(T, T),
+    /// The point is on an edge (within rounding): its coordinates are in `out`.
+    OnEdge(Location),
+}
+
+/// The weights at the scaled point `(xs, ys)` in a form without cancellation, overflow or
+/// underflow at any distance (for the points the first pass flags: far away, next to a
+/// vertex, near an edge's line), from the doubled areas `a` of the first pass, into `out`,
+/// as `w_k * factor` for a common `factor > 0`; returns their sum (far away, the sum from
+/// linear precision, without cancellation) and `factor`. [`EvalError::Undefined`] where an
+/// area is zero (on the line through an edge, off the boundary).
+///
+/// With `D_k = P_k - X`, `r_k = |D_k|` and `e_k = P_{k+1} - P_k`, the identity
+/// `A_k D_{k-1} - B_k D_k + A_{k-1} D_{k+1} = 0` turns Eq. 3 into
+/// `w_k = t+_k / A_k + t-_k / A_{k-1}`, `t+_k = c_{k+1} - c_k D_k.D_{k+1} / r_k^2`,
+/// `t-_k = c_{k-1} - c_k D_{k-1}.D_k / r_k^2`: for `alpha = 0` the cotangent form
+/// `(D_k.e_{k-1} / A_{k-1} - D_k.e_k / A_k) / r_k^2`, for `alpha = 2`
+/// `D_{k+1}.e_k / A_k - D_{k-1}.e_{k-1} / A_{k-1}`, for `alpha = 1` the half-angle tangents
+/// `(tan(theta_{k-1} / 2) + tan(theta_k / 2)) / r_k`; otherwise
+/// `t+_k = (c_k / r_k) (r_k (rho^alpha - 1) - D_k.e_k / r_k)` with `rho = r_{k+1} / r_k`
+/// (and `t-_k` alike), `rho^alpha - 1` from `exp_m1` and `ln_1p` of `(r_{k+1} - r_k) / r_k`.
+/// Every division by a small area or distance is by `A_k / mu_A` or `r_k / mu_r`, with
+/// `mu_A`, `mu_r` powers of two at the smallest of them.
+fn robust_weights<T: Real>(
+    coords: &FloaterHormannKos<T>,
+    (xs, ys): (T, T),
+    a: &mut [T],
+    offsets: &[[T; 3]],
+    out: &mut [T],
+) -> Result<Robust<T>, EvalError> {
+    let g = &coords.geometry;
+    let n = g.len();
+    let mut min_a = tolerance::largest_finite::<T>();
+    let (mut min_r, mut max_r) = (min_a, T::zero());
+    for (k, v) in g.iter().enumerate() {
+        // The area from the nearer end of the edge where the first pass's (from P_k) is zero:
+        // next to P_{k+1}, X - P_k may have rounded X onto P_{k+1}.
+        let j = (k + 1) % n;
+        if a[k] == T::zero() {
+            let w = &g[j];
+            a[k] = v.ex * (ys - w.py) - v.ey * (xs - w.px);
+        }
+        if a[k] == T::zero() {
+            // On the edge's line within rounding: on the edge itself (closer than `locate`
+            // looks), or at a pole.
+            let (di, dj) = (at(offsets, k), at(offsets, j));
+            if dot(di, dj) < T::zero() {
+                return Ok(Robust::OnEdge(edge_coordinates(out, (k, j), (di, dj))));
+            }
+            return Err(EvalError::Undefined);
+        }
+        min_a = min_a.min(a[k].abs());
+        let r = (v.px - xs).hypot(v.py - ys);
+        min_r = min_r.min(r);
+        max_r = max_r.max(r);
+    }
+    if min_r == T::zero() || !max_r.is_finite() {
+        return Err(EvalError::Undefined);
+    }
+    let mu_a = power_of_two_below(min_a);
+    let mu_r = power_of_two_below(min_r);
+    let nu = power_of_two_below(max_r);
+    // Per vertex k: D_k, r_k, the unit vector u_k = D_k / r_k.
+    let vertex = |k: usize| {
+        let v = &g[k];
+        let (dx, dy) = (v.px - xs, v.py - ys);
+        let r = dx.hypot(dy);
+        (dx, dy, r, dx / r, dy / r)
+    };
+    let q = |k: usize| mu_a / a[k];
+    let edge = |k: usize| (g[k].ex, g[k].ey);
+    let dot2 = |(x, y): (T, T), (u, v): (T, T)| x * u + y * v;
+    let factor = match coords.power {
+        Power::Zero => mu_a * mu_r,
+        Power::One => mu_r,
+        Power::Two => mu_a / nu,
+        _ => mu_a * mu_r.powf(T::one() - coords.alpha),
+    };
+    // tan(theta_k / 2) of edge k, theta_k the signed angle from D_k to D_{k+1}.
+    let half_tangent = |k: usize| {
+        let (_, _, r0, ux0, uy0) = vertex(k);
+        let (_, _, r1, ux1, uy1) = vertex((k + 1) % n);
+        let cos = ux0 * ux1 + uy0 * uy1;
+        let sin = a[k] / r0 / r1;
+        if cos >= T::zero() {
+            sin / (T::one() + cos)
+        } else {
+            (T::one() - cos) / sin
+        }
+    };
+    for (k, o) in out.iter_mut().enumerate().take(n) {
+        let p = (k + n - 1) % n;
+        let nx = (k + 1) % n;
+        let (dx, dy, r, ux, uy) = vertex(k);
+        *o = match coords.power {
+            Power::Zero => {
+                let m = dot2((ux, uy), edge(p)) * q(p) - dot2((ux, uy), edge(k)) * q(k);
+                (mu_r / r) * m
+            }
+            Power::One => (mu_r / r) * (half_tangent(p) + half_tangent(k)),
+            Power::Two => {
+                let (_, _, r1, ux1, uy1) = vertex(nx);
+                let (_, _, r0, ux0, uy0) = vertex(p);
+                let plus = (r1 / nu) * dot2((ux1, uy1), edge(k)) * q(k);
+                let minus = (r0 / nu) * dot2((ux0, uy0), edge(p)) * q(p);
+                plus - minus
+            }
+            _ => {
+                let alpha = coords.alpha;
+                // r_k (rho^alpha - 1) for the neighbour at offset D_j, through edge e between
+                // them (e = D_j - D_k up to sign, given as `toward`).
+                let grow = |j: usize, toward: (T, T)| {
+                    let (djx, djy, rj, _, _) = vertex(j);
+                    let diff = dot2(toward, (dx + djx, dy + djy)) / (r + rj);
+                    r * (alpha * (diff / r).ln_1p()).exp_m1()
+                };
+                let (ex, ey) = edge(k);
+                let (fx, fy) = edge(p);
+                let plus = grow(nx, (ex, ey)) - dot2((ux, uy), (ex, ey));
+                let minus = grow(p, (-fx, -fy)) + dot2((ux, uy), (fx, fy));
+                (r / mu_r).powf(alpha - T::one()) * (plus * q(k) + minus * q(p))
+            }
+        };
+    }
+    let (cx, cy) = (xs - coords.centre.0, ys - coords.centre.1);
+    let distance = cx.hypot(cy);
+    let total = if distance > cast::<T>(2.0) * coords.diagonal {
+        // W (X - C) = sum w_k (P_k - C) (linear precision), along X - C.
+        let (ux, uy) = (cx / distance, cy / distance);
+        let mut along = T::zero();
+        for (w, v) in out.iter().zip(g) {
+            along += *w * dot2((ux, uy), (v.px - coords.centre.0, v.py - coords.centre.1));
+        }
+        along / distance
+    } else {
+        out.iter().fold(T::zero(), |s, w| s + *w)
+    };
+    Ok(Robust::Weights(total, factor))
 }
 
 /// The edge from vertex `i` to `j`: whether `X` is on it (within rounding), from its doubled
@@ -129,13 +301,14 @@ fn edge_terms<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
 fn first_edge<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
     (g, k): (&VertexData<T>, usize),
     power: Power<T>,
-    (xs, ys, hi): (V, V, V),
+    (xs, ys, hi, side): (V, V, V, V),
     (prev, unusual): (&mut (V, V), &mut V::Mask),
     (c, b): (&mut [V], &mut [V]),
 ) -> V {
     let d = (xs - V::splat(g.px), ys - V::splat(g.py));
     let (area, ck, bk) = edge_terms::<T, V, WITH_C>(g, power, d, *prev);
-    let size = area.abs();
+    // `|A2_k|` where the point is on the polygon's side of the edge's line, negative beyond.
+    let size = area * side;
     *unusual = *unusual | size.le(V::splat(g.near)) | size.gt(hi);
     if WITH_C {
         (c[k], b[k]) = (ck, bk);
@@ -146,24 +319,26 @@ fn first_edge<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
 
 /// The first pass for the point `(xs, ys)` (scaled), four edges at a time with one division
 /// for their `1 / A2` ([`reciprocals`]; the last `n % 4` by division); returns the mask of
-/// points with an area of unusual size: `|A2_k| <= near_k` (near an edge's line, or too small
-/// for [`reciprocals`], see [`VertexData::near`]) or above `hi`. Their `1 / A2` are not
-/// reliable (the caller divides).
+/// points with an area of unusual size: `side A2_k <= near_k` (outside the polygon, near an
+/// edge's line, or too small for [`reciprocals`], see [`VertexData::near`]) or above `hi`.
+/// Their `1 / A2` are not reliable, and neither are the weights of a point outside or farther
+/// than `sqrt(far2)` from the last vertex (their numerators cancel): the caller takes
+/// [`robust_weights`] for them.
 #[inline(always)]
 fn first_pass<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
     geometry: &[VertexData<T>],
     power: Power<T>,
     (xs, ys): (V, V),
-    hi: T,
+    (hi, far2, side): (T, T, T),
     f: &mut FirstPass<'_, V>,
 ) -> V::Mask {
     let n = geometry.len();
     let (a, q) = (&mut f.a[..n], &mut f.q[..n]);
     let (c, b) = (&mut f.c[..n], &mut f.b[..n]);
-    let mut unusual = V::Mask::splat(false);
     let last = &geometry[n - 1];
     let mut prev = (xs - V::splat(last.px), ys - V::splat(last.py));
-    let point = (xs, ys, V::splat(hi));
+    let mut unusual = (prev.0 * prev.0 + prev.1 * prev.1).gt(V::splat(far2));
+    let point = (xs, ys, V::splat(hi), V::splat(side));
     let whole = n - n % 4;
     for k in (0..whole).step_by(4) {
         let mut group = [V::zero(); 4];
@@ -257,13 +432,29 @@ impl<T: Real> FloaterHormannKos<T> {
             sign = c.signum();
             turning += c.atan2(-a.dot(&b));
         }
-        if (turning.abs() - T::two_pi()).abs() > tolerance::winding::<T>() {
+        // Every corner turns the same way, so the turning angles add up to 2 pi k with an
+        // integer k >= 1 (to within the rounding of n `atan2`, which in `f32` exceeds any fixed
+        // tolerance for large n): k = 1 exactly when the sum is below 3 pi.
+        if turning.abs() > cast::<T>(3.0) * T::pi() {
             return Err(ShapeError::UnsuitableShape {
                 reason: "the polygon must be strictly convex; it winds more than once".into(),
             });
         }
         let inv_scale = T::one() / scale;
         let p: Vec<Point<T, 2>> = vertices.iter().map(|v| v * inv_scale).collect();
+        let (mut lo, mut hi) = (p[0], p[0]);
+        for v in &p {
+            for d in 0..2 {
+                lo[d] = lo[d].min(v[d]);
+                hi[d] = hi[d].max(v[d]);
+            }
+        }
+        let centre = (
+            (lo[0] + hi[0]) / cast::<T>(2.0),
+            (lo[1] + hi[1]) / cast::<T>(2.0),
+        );
+        let diagonal = (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
+        let far = cast::<T>(2.0) * diagonal;
         let sixteen_eps = tolerance::convex_corner::<T>();
         let range = ProductRange::new();
         let geometry = (0..n)
@@ -289,6 +480,10 @@ impl<T: Real> FloaterHormannKos<T> {
             inv_scale,
             geometry,
             range,
+            centre,
+            diagonal,
+            far2: far * far,
+            side: sign,
         })
     }
     /// Wachspress coordinates (`alpha = 0`).
@@ -346,11 +541,15 @@ impl<T: Real> FloaterHormannKos<T> {
     /// area of unusual size.
     #[inline(always)]
     fn first<V: Num<Scalar = T>>(&self, xs: V, ys: V, f: &mut FirstPass<'_, V>) -> V::Mask {
-        let (g, p, hi) = (&self.geometry, self.power, self.range.hi());
+        let (g, p, limits) = (
+            &self.geometry,
+            self.power,
+            (self.range.hi(), self.far2, self.side),
+        );
         if self.power == Power::Zero {
-            first_pass::<T, V, false>(g, p, (xs, ys), hi, f)
+            first_pass::<T, V, false>(g, p, (xs, ys), limits, f)
         } else {
-            first_pass::<T, V, true>(g, p, (xs, ys), hi, f)
+            first_pass::<T, V, true>(g, p, (xs, ys), limits, f)
         }
     }
 
@@ -375,16 +574,16 @@ impl<T: Real> FloaterHormannKos<T> {
         (f, unusual)
     }
 
-    /// For a point with an area of unusual size off the boundary: every `1 / A2_k` by
-    /// division; [`EvalError::Undefined`] on the line through an edge (`A2_k = 0`).
-    fn divide(f: &mut FirstPass<'_, T>) -> Result<(), EvalError> {
-        if f.a.contains(&T::zero()) {
-            return Err(EvalError::Undefined);
-        }
-        for (q, a) in f.q.iter_mut().zip(f.a.iter()) {
-            *q = T::one() / *a;
-        }
-        Ok(())
+    /// [`robust_weights`] at `x`, from the first pass's areas and the offsets of [`locate`].
+    fn robust(
+        &self,
+        x: &Point<T, 2>,
+        a: &mut [T],
+        offsets: &[[T; 3]],
+        out: &mut [T],
+    ) -> Result<Robust<T>, EvalError> {
+        let xs = (x[0] * self.inv_scale, x[1] * self.inv_scale);
+        robust_weights(self, xs, a, offsets, out)
     }
 
     /// Splits the workspace into the offsets (`[x, y, r]` per vertex) and `4 n` scalars for
@@ -411,15 +610,19 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
     ) -> Result<(), EvalError> {
         check_query(x, out, self.vertices.len())?;
         let (offsets, scratch) = self.scratch(workspace);
-        let (mut f, unusual) = self.first_at(x, scratch);
+        let (f, unusual) = self.first_at(x, scratch);
         // Only a point near an edge's line can be on the boundary.
-        if unusual {
+        let total = if unusual {
             if self.locate(x, f.a, offsets, out).on_boundary() {
                 return Ok(());
             }
-            Self::divide(&mut f)?;
-        }
-        let total = self.weights(&f, out);
+            match self.robust(x, f.a, offsets, out)? {
+                Robust::Weights(total, _) => total,
+                Robust::OnEdge(_) => return Ok(()),
+            }
+        } else {
+            self.weights(&f, out)
+        };
         normalize(out, total)
     }
 
@@ -445,18 +648,31 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
     ) -> Result<T, EvalError> {
         check_query(x, out, self.vertices.len())?;
         let (offsets, scratch) = self.scratch(workspace);
-        let (mut f, unusual) = self.first_at(x, scratch);
+        let (f, unusual) = self.first_at(x, scratch);
         if let Some(error) = self.locate(x, f.a, offsets, out).boundary_error(|v| v) {
             return Err(error);
         }
-        if unusual {
-            Self::divide(&mut f)?;
-        }
-        self.weights(&f, out);
         // Undo the scaling (c ~ L^alpha, numerator ~ L^2, denominator ~ L^4) and the doubled
         // areas (a factor 2, exact).
-        let unit = (T::one() / self.inv_scale).powf(self.alpha - cast::<T>(2.0));
-        Ok(rescale(out, unit * cast::<T>(2.0)))
+        let unit = (T::one() / self.inv_scale).powf(self.alpha - cast::<T>(2.0)) * cast::<T>(2.0);
+        if unusual {
+            let factor = match self.robust(x, f.a, offsets, out)? {
+                Robust::Weights(_, factor) => factor,
+                Robust::OnEdge(location) => {
+                    return Err(location
+                        .boundary_error(|v| v)
+                        .unwrap_or(EvalError::Undefined))
+                }
+            };
+            let mut total = T::zero();
+            for o in out.iter_mut() {
+                *o = *o / factor * unit;
+                total += *o;
+            }
+            return Ok(total);
+        }
+        self.weights(&f, out);
+        Ok(rescale(out, unit))
     }
 }
 

@@ -97,13 +97,10 @@ fn sweep_floater_hormann_kos_at_the_boundary() {
     );
 }
 
-/// Every class for Floater–Hormann–Kós: far away its weights cancel (linear precision is lost
-/// from about 1e3 times the size on) and `A_{i-1} A_i` overflows (`Undefined` from about 1e77),
-/// next to a vertex the same product underflows (`Undefined` inside the polygon), and in f32
-/// the convexity test of the constructor rejects some convex polygons: see the report of the
-/// reliability branch; src/classic/fhk.rs is not part of it.
+/// Every class for Floater–Hormann–Kós, far away and next to vertices included (where its
+/// weights cancelled, overflowed and underflowed until src/classic/fhk.rs took the robust form
+/// for such points).
 #[test]
-#[ignore = "issue 11: Floater-Hormann-Kos far field, underflow next to vertices, f32 convexity test (src/classic/fhk.rs)"]
 fn sweep_floater_hormann_kos() {
     sweep(
         &[Kind::Wachspress, Kind::FhkMeanValue, Kind::DiscreteHarmonic],

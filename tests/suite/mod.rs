@@ -13,6 +13,7 @@ mod classic;
 mod classic_independent;
 mod deform;
 mod errors;
+mod fhk_reliability;
 mod fuzz_constructors;
 mod gradients;
 mod identities;
