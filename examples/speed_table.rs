@@ -1,0 +1,111 @@
+//! The crate's side of the CGAL comparison of issue 13 (`benches/cgal/`): the same functions on
+//! the same polygons and query points as `benches/cgal/bench_cgal2d.cpp`, one thread, best of
+//! several repeats, one line per case in its format
+//! (`method polygon n points seconds ns_per_point ns_per_point_per_vertex checksum`):
+//! mean value coordinates (`MeanValue2d`) and the family with `c = 1`, `beta = 1` on all points
+//! of both polygons; Wachspress and discrete harmonic coordinates (`FloaterHormannKos`, alpha 0
+//! and 2) on the points strictly inside the convex polygon. `benches/cgal/compare.py` runs it
+//! and CGAL's program in alternation and prints the table of ratios.
+//!
+//! ```sh
+//! cargo run --release --example speed_table -- [--points N] [--repeats R] [--only-n N]
+//! ```
+
+use gbc::batch::evaluate_batch;
+use gbc::shapes::{self, SplitMix64};
+use gbc::{
+    BarycentricCoordinates, ControlShape, FloaterHormannKos, MeanValue2d, Point, YanSchaefer,
+};
+use std::time::Instant;
+
+/// Best wall time of `repeats` runs (more while under half a second in all, at most 100),
+/// and the checksum of CGAL's program (`sum_k out[k] (k % 7 + 1)`).
+fn time<C: BarycentricCoordinates<f64, 2>>(
+    c: &C,
+    pts: &[Point<f64, 2>],
+    repeats: usize,
+) -> (f64, f64) {
+    let n = c.vertex_count();
+    let mut out = vec![0.0; pts.len() * n];
+    let (mut best, mut spent, mut rep) = (f64::INFINITY, 0.0, 0);
+    while rep < repeats || (spent < 0.5 && rep < 100) {
+        let t = Instant::now();
+        evaluate_batch(c, pts, &mut out).expect("the workloads evaluate");
+        let s = t.elapsed().as_secs_f64();
+        best = best.min(s);
+        spent += s;
+        rep += 1;
+    }
+    let sum = out
+        .iter()
+        .enumerate()
+        .map(|(k, v)| v * (k % 7 + 1) as f64)
+        .sum();
+    (best, sum)
+}
+
+fn line(method: &str, set: &str, n: usize, count: usize, (best, sum): (f64, f64)) {
+    let ns = best * 1e9 / count as f64;
+    println!(
+        "{method} {set} {n} {count} {best:.6} {ns:.2} {:.4} {sum:.10e}",
+        ns / n as f64
+    );
+}
+
+/// Strictly inside the convex counter-clockwise polygon `v`.
+fn inside(v: &[Point<f64, 2>], x: &Point<f64, 2>) -> bool {
+    (0..v.len()).all(|k| {
+        let (a, b) = (v[k], v[(k + 1) % v.len()]);
+        (b[0] - a[0]) * (x[1] - a[1]) - (b[1] - a[1]) * (x[0] - a[0]) > 0.0
+    })
+}
+
+fn main() {
+    let (mut count, mut repeats, mut only) = (100_000usize, 5usize, Vec::new());
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        let mut value = || -> usize {
+            args.next().and_then(|v| v.parse().ok()).unwrap_or_else(|| {
+                eprintln!("{a} needs a number");
+                std::process::exit(2)
+            })
+        };
+        match a.as_str() {
+            "--points" => count = value(),
+            "--repeats" => repeats = value(),
+            "--only-n" => only.push(value()),
+            _ => {
+                eprintln!("usage: speed_table [--points N] [--repeats R] [--only-n N]...");
+                std::process::exit(2)
+            }
+        }
+    }
+    let pts: Vec<Point<f64, 2>> = SplitMix64(2019).points(count, -1.2, 1.2);
+    println!("# speed_table: gbc, seed 2019, points {count}, repeats {repeats}, 1 thread");
+    for n in [8usize, 32, 128, 512] {
+        if !only.is_empty() && !only.contains(&n) {
+            continue;
+        }
+        for kind in ["convex", "star"] {
+            let v = if kind == "star" {
+                shapes::star_polygon(n, 1.0, 0.5)
+            } else {
+                shapes::regular_polygon(n, 1.0)
+            };
+            let mv = MeanValue2d::new(v.clone()).expect("a simple polygon");
+            line("mvc/gbc", kind, n, pts.len(), time(&mv, &pts, repeats));
+            let shape = ControlShape::polygon(v.clone()).expect("a polygon");
+            let ys = YanSchaefer::standard(shape).expect("a polygon");
+            line("ys_c1_b1/gbc", kind, n, pts.len(), time(&ys, &pts, repeats));
+            if kind == "convex" {
+                let ins: Vec<Point<f64, 2>> =
+                    pts.iter().copied().filter(|x| inside(&v, x)).collect();
+                let set = "convex_inside";
+                let wp = FloaterHormannKos::wachspress(v.clone()).expect("convex");
+                line("wp/gbc", set, n, ins.len(), time(&wp, &ins, repeats));
+                let dh = FloaterHormannKos::discrete_harmonic(v.clone()).expect("convex");
+                line("dh/gbc", set, n, ins.len(), time(&dh, &ins, repeats));
+            }
+        }
+    }
+}
