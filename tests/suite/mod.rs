@@ -1,5 +1,6 @@
 pub mod common;
 pub mod dd;
+pub mod gradient_reference;
 
 mod accuracy;
 mod accuracy_far;
@@ -15,6 +16,8 @@ mod deform;
 mod errors;
 mod fhk_reliability;
 mod fuzz_constructors;
+mod gradient_accuracy;
+mod gradient_properties;
 mod gradients;
 mod identities;
 mod invariance;
