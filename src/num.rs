@@ -178,3 +178,45 @@ impl<T: Real> Num for T {
         }
     }
 }
+
+/// The range of values [`reciprocals`] takes: `[1 / hi, hi]` with
+/// `hi = largest finite^(1/4) / 16` (`2^252` in `f64`, `2^28` in `f32`), so that a product of
+/// up to four of them, its reciprocal and every partial product stay normal and finite
+/// (within `2^-1008 .. 2^1008` in `f64`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ProductRange<T> {
+    hi: T,
+}
+
+impl<T: Real> ProductRange<T> {
+    /// The range for `T`.
+    pub(crate) fn new() -> Self {
+        let quarter = crate::tolerance::largest_finite::<T>().sqrt().sqrt();
+        Self {
+            hi: quarter / crate::cast::<T>(16.0),
+        }
+    }
+    /// The smallest magnitude in the range.
+    pub(crate) fn lo(self) -> T {
+        T::one() / self.hi
+    }
+    /// The largest magnitude in the range.
+    pub(crate) fn hi(self) -> T {
+        self.hi
+    }
+}
+
+/// `1 / a_k` for four numbers with one division: `r = 1 / ((a_0 a_1) (a_2 a_3))`, then
+/// `1 / a_0 = (r a_2 a_3) a_1` and so on (three multiplications per value instead of a
+/// division; each result within about two units in the last place of `1 / a_k`). The caller
+/// makes sure every `|a_k|` is within [`ProductRange`] (else a result may have overflowed or
+/// lost its precision). Every path that needs these reciprocals calls this, so they agree bit
+/// for bit; a dual number differentiates it like any product.
+#[inline(always)]
+pub(crate) fn reciprocals<V: Num>(a: [V; 4]) -> [V; 4] {
+    let p01 = a[0] * a[1];
+    let p23 = a[2] * a[3];
+    let r = V::one() / (p01 * p23);
+    let (r01, r23) = (r * p23, r * p01);
+    [r01 * a[1], r01 * a[0], r23 * a[3], r23 * a[2]]
+}

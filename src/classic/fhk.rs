@@ -1,15 +1,15 @@
 //! The Floater–Hormann–Kós family (Section 3 of the paper).
 
 use super::{
-    at, check_polygon, cross, dot, edge_coordinates, normalize, normalized, polygon_block,
-    polygon_block_len, polygon_offsets, rescale, Offset, PolygonBlock,
+    at, check_polygon, dot, edge_coordinates, normalize, normalized, polygon_offsets, rescale,
+    Offset,
 };
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
-use crate::kernel::{self, run_blocks, BlockKernel};
-use crate::lanes::{LaneMask, Lanes, LANES};
+use crate::kernel::{self, run_blocks, BlockKernel, BlockRows, RowSink};
+use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
 use crate::located::Location;
-use crate::num::{Mask, Num};
+use crate::num::{reciprocals, Num, ProductRange};
 use crate::power::Power;
 use crate::shape::power_of_two_scale;
 use crate::tolerance;
@@ -38,38 +38,368 @@ pub struct FloaterHormannKos<T: Real> {
     /// `alpha`, classified.
     power: Power<T>,
     inv_scale: T,
+    /// Per vertex and edge, scaled to unit size.
+    geometry: Vec<VertexData<T>>,
+    range: ProductRange<T>,
+    /// The centre of the scaled polygon's bounding box, and the box's diagonal.
+    centre: (T, T),
+    diagonal: T,
+    /// `(2 diagonal)^2`: a point farther than `2 diagonal` from the last vertex takes
+    /// [`robust_weights`].
+    far2: T,
+    /// `1` for a counter-clockwise polygon, `-1` for a clockwise one: the sign of every `A_k`
+    /// inside.
+    side: T,
 }
 
-/// The edge from vertex `i` to `j`: whether `X` is on it (within rounding), from the offsets
-/// to its ends: `|A| <= eps^2 r_i r_j` and the ends on opposite sides.
+/// The largest power of two not above `x` (positive and finite), found without rounding.
+fn power_of_two_below<T: Real>(x: T) -> T {
+    let two = cast::<T>(2.0);
+    let big = cast::<T>(1152921504606846976.0); // 2^60
+    let mut s = T::one();
+    while x >= s * big {
+        s *= big;
+    }
+    while x < s / big {
+        s /= big;
+    }
+    while x >= s * two {
+        s *= two;
+    }
+    while x < s {
+        s /= two;
+    }
+    s
+}
+
+/// What [`robust_weights`] found.
+enum Robust<T> {
+    /// The weights times a common factor (in `out`): their sum and the factor.
+    Weights(T, T),
+    /// The point is on an edge (within rounding): its coordinates are in `out`.
+    OnEdge(Location),
+}
+
+/// The weights at the scaled point `(xs, ys)` in a form without cancellation, overflow or
+/// underflow at any distance (for the points the first pass flags: far away, next to a
+/// vertex, near an edge's line), from the doubled areas `a` of the first pass, into `out`,
+/// as `w_k * factor` for a common `factor > 0`; returns their sum (far away, the sum from
+/// linear precision, without cancellation) and `factor`. [`EvalError::Undefined`] where an
+/// area is zero (on the line through an edge, off the boundary).
+///
+/// With `D_k = P_k - X`, `r_k = |D_k|` and `e_k = P_{k+1} - P_k`, the identity
+/// `A_k D_{k-1} - B_k D_k + A_{k-1} D_{k+1} = 0` turns Eq. 3 into
+/// `w_k = t+_k / A_k + t-_k / A_{k-1}`, `t+_k = c_{k+1} - c_k D_k.D_{k+1} / r_k^2`,
+/// `t-_k = c_{k-1} - c_k D_{k-1}.D_k / r_k^2`: for `alpha = 0` the cotangent form
+/// `(D_k.e_{k-1} / A_{k-1} - D_k.e_k / A_k) / r_k^2`, for `alpha = 2`
+/// `D_{k+1}.e_k / A_k - D_{k-1}.e_{k-1} / A_{k-1}`, for `alpha = 1` the half-angle tangents
+/// `(tan(theta_{k-1} / 2) + tan(theta_k / 2)) / r_k`; otherwise
+/// `t+_k = (c_k / r_k) (r_k (rho^alpha - 1) - D_k.e_k / r_k)` with `rho = r_{k+1} / r_k`
+/// (and `t-_k` alike), `rho^alpha - 1` from `exp_m1` and `ln_1p` of `(r_{k+1} - r_k) / r_k`.
+/// Every division by a small area or distance is by `A_k / mu_A` or `r_k / mu_r`, with
+/// `mu_A`, `mu_r` powers of two at the smallest of them.
+fn robust_weights<T: Real>(
+    coords: &FloaterHormannKos<T>,
+    (xs, ys): (T, T),
+    a: &mut [T],
+    offsets: &[[T; 3]],
+    out: &mut [T],
+) -> Result<Robust<T>, EvalError> {
+    let g = &coords.geometry;
+    let n = g.len();
+    let mut min_a = tolerance::largest_finite::<T>();
+    let (mut min_r, mut max_r) = (min_a, T::zero());
+    for (k, v) in g.iter().enumerate() {
+        // The area from the nearer end of the edge where the first pass's (from P_k) is zero:
+        // next to P_{k+1}, X - P_k may have rounded X onto P_{k+1}.
+        let j = (k + 1) % n;
+        if a[k] == T::zero() {
+            let w = &g[j];
+            a[k] = v.ex * (ys - w.py) - v.ey * (xs - w.px);
+        }
+        if a[k] == T::zero() {
+            // On the edge's line within rounding: on the edge itself (closer than `locate`
+            // looks), or at a pole.
+            let (di, dj) = (at(offsets, k), at(offsets, j));
+            if dot(di, dj) < T::zero() {
+                return Ok(Robust::OnEdge(edge_coordinates(out, (k, j), (di, dj))));
+            }
+            return Err(EvalError::Undefined);
+        }
+        min_a = min_a.min(a[k].abs());
+        let r = (v.px - xs).hypot(v.py - ys);
+        min_r = min_r.min(r);
+        max_r = max_r.max(r);
+    }
+    if min_r == T::zero() || !max_r.is_finite() {
+        return Err(EvalError::Undefined);
+    }
+    let mu_a = power_of_two_below(min_a);
+    let mu_r = power_of_two_below(min_r);
+    let nu = power_of_two_below(max_r);
+    // Per vertex k: D_k, r_k, the unit vector u_k = D_k / r_k.
+    let vertex = |k: usize| {
+        let v = &g[k];
+        let (dx, dy) = (v.px - xs, v.py - ys);
+        let r = dx.hypot(dy);
+        (dx, dy, r, dx / r, dy / r)
+    };
+    let q = |k: usize| mu_a / a[k];
+    let edge = |k: usize| (g[k].ex, g[k].ey);
+    let dot2 = |(x, y): (T, T), (u, v): (T, T)| x * u + y * v;
+    let factor = match coords.power {
+        Power::Zero => mu_a * mu_r,
+        Power::One => mu_r,
+        Power::Two => mu_a / nu,
+        _ => mu_a * mu_r.powf(T::one() - coords.alpha),
+    };
+    // tan(theta_k / 2) of edge k, theta_k the signed angle from D_k to D_{k+1}.
+    let half_tangent = |k: usize| {
+        let (_, _, r0, ux0, uy0) = vertex(k);
+        let (_, _, r1, ux1, uy1) = vertex((k + 1) % n);
+        let cos = ux0 * ux1 + uy0 * uy1;
+        let sin = a[k] / r0 / r1;
+        if cos >= T::zero() {
+            sin / (T::one() + cos)
+        } else {
+            (T::one() - cos) / sin
+        }
+    };
+    for (k, o) in out.iter_mut().enumerate().take(n) {
+        let p = (k + n - 1) % n;
+        let nx = (k + 1) % n;
+        let (dx, dy, r, ux, uy) = vertex(k);
+        *o = match coords.power {
+            Power::Zero => {
+                let m = dot2((ux, uy), edge(p)) * q(p) - dot2((ux, uy), edge(k)) * q(k);
+                (mu_r / r) * m
+            }
+            Power::One => (mu_r / r) * (half_tangent(p) + half_tangent(k)),
+            Power::Two => {
+                let (_, _, r1, ux1, uy1) = vertex(nx);
+                let (_, _, r0, ux0, uy0) = vertex(p);
+                let plus = (r1 / nu) * dot2((ux1, uy1), edge(k)) * q(k);
+                let minus = (r0 / nu) * dot2((ux0, uy0), edge(p)) * q(p);
+                plus - minus
+            }
+            _ => {
+                let alpha = coords.alpha;
+                // r_k (rho^alpha - 1) for the neighbour at offset D_j, through edge e between
+                // them (e = D_j - D_k up to sign, given as `toward`).
+                let grow = |j: usize, toward: (T, T)| {
+                    let (djx, djy, rj, _, _) = vertex(j);
+                    let diff = dot2(toward, (dx + djx, dy + djy)) / (r + rj);
+                    r * (alpha * (diff / r).ln_1p()).exp_m1()
+                };
+                let (ex, ey) = edge(k);
+                let (fx, fy) = edge(p);
+                let plus = grow(nx, (ex, ey)) - dot2((ux, uy), (ex, ey));
+                let minus = grow(p, (-fx, -fy)) + dot2((ux, uy), (fx, fy));
+                (r / mu_r).powf(alpha - T::one()) * (plus * q(k) + minus * q(p))
+            }
+        };
+    }
+    let (cx, cy) = (xs - coords.centre.0, ys - coords.centre.1);
+    let distance = cx.hypot(cy);
+    let total = if distance > cast::<T>(2.0) * coords.diagonal {
+        // W (X - C) = sum w_k (P_k - C) (linear precision), along X - C.
+        let (ux, uy) = (cx / distance, cy / distance);
+        let mut along = T::zero();
+        for (w, v) in out.iter().zip(g) {
+            along += *w * dot2((ux, uy), (v.px - coords.centre.0, v.py - coords.centre.1));
+        }
+        along / distance
+    } else {
+        out.iter().fold(T::zero(), |s, w| s + *w)
+    };
+    Ok(Robust::Weights(total, factor))
+}
+
+/// The edge from vertex `i` to `j`: whether `X` is on it (within rounding), from its doubled
+/// area `a2` with `X` (as [`areas`] computes it) and the offsets to its ends:
+/// `|a2| <= eps^2 r_i r_j` and the ends on opposite sides.
 #[inline(always)]
-fn on_edge<V: Num>(di: Offset<V>, dj: Offset<V>) -> V::Mask {
-    let a2 = cross(di, dj);
+fn on_edge<V: Num>(a2: V, di: Offset<V>, dj: Offset<V>) -> V::Mask {
     let tol = V::splat(tolerance::on_facet::<V::Scalar>()) * di.r * dj.r;
     a2.abs().le(tol) & dot(di, dj).lt(V::zero())
 }
 
-/// The weight `w_i` of vertex `i` from the offsets of its neighbours `p = i - 1`, `q = i + 1`
-/// and the `c` of the three; and whether it is at a pole (`A_{i-1} A_i = 0`).
+/// What the weights need of vertex `k` and of edge `k` (from `P_k` to `P_{k+1}`), scaled to
+/// unit size, in one cache line.
+#[derive(Clone, Copy, Debug)]
+struct VertexData<T> {
+    /// `P_k`.
+    px: T,
+    py: T,
+    /// Edge `k`: `P_{k+1} - P_k`, and the larger of `16 eps |e|^2` and the smallest area that
+    /// [`reciprocals`] takes ([`ProductRange`]): a doubled area `|A2_k|` above `16 eps |e|^2`
+    /// leaves the point off the edge (and off the line through it, where the poles are) by
+    /// far more than rounding, so that [`on_edge`] cannot hold.
+    ex: T,
+    ey: T,
+    near: T,
+    /// `P_{k+1} - P_{k-1}` (for `B_k`) and the doubled area of the corner triangle
+    /// `(P_{k-1}, P_k, P_{k+1})`, the numerator of Wachspress weights.
+    kx: T,
+    ky: T,
+    corner: T,
+}
+
+/// The per-edge and per-vertex values of the first pass, `n` each.
+struct FirstPass<'a, V> {
+    /// `A2_k = 2 A_k = (P_{k+1} - P_k) x (X - P_k)`, the doubled area of `(X, P_k, P_{k+1})`.
+    a: &'a mut [V],
+    /// `1 / A2_k`.
+    q: &'a mut [V],
+    /// `c_k = r_k^alpha` and `B2_k = 2 B_k = (X - P_{k-1}) x (P_{k+1} - P_{k-1})` (unless
+    /// `alpha = 0`).
+    c: &'a mut [V],
+    b: &'a mut [V],
+}
+
+impl<'a, V> FirstPass<'a, V> {
+    /// The first pass's arrays, from `4 n` values of scratch.
+    fn split(scratch: &'a mut [V], n: usize) -> Self {
+        let (a, rest) = scratch.split_at_mut(n);
+        let (q, rest) = rest.split_at_mut(n);
+        let (c, b) = rest.split_at_mut(n);
+        Self {
+            a,
+            q,
+            c,
+            b: &mut b[..n],
+        }
+    }
+}
+
+/// Edge `k`'s doubled area `A2_k` and, when `WITH_C`, vertex `k`'s `c_k` and `B2_k`, from
+/// `D_k = X - P_k` and `D_{k-1}`.
 #[inline(always)]
-fn weight<V: Num>(
-    (dp, di, dq): (Offset<V>, Offset<V>, Offset<V>),
-    (cp, ci, cq): (V, V, V),
-) -> (V, V::Mask) {
-    let half = V::splat(cast::<V::Scalar>(0.5));
-    let a_prev = half * cross(dp, di);
-    let a_here = half * cross(di, dq);
-    // B_i: area of (P_{i-1}, X, P_{i+1}) = cross(X - P_{i-1}, P_{i+1} - P_{i-1}) / 2, with
-    // P_{i+1} - P_{i-1} = d_p - d_q.
-    let e = Offset {
-        x: dp.x - dq.x,
-        y: dp.y - dq.y,
-        r: V::zero(),
+fn edge_terms<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
+    g: &VertexData<T>,
+    power: Power<T>,
+    (dx, dy): (V, V),
+    (px, py): (V, V),
+) -> (V, V, V) {
+    let area = V::splat(g.ex) * dy - V::splat(g.ey) * dx;
+    if !WITH_C {
+        return (area, V::one(), V::zero());
+    }
+    let s = dx * dx + dy * dy;
+    let c = match power {
+        Power::Zero => V::one(),
+        Power::Two => s,
+        Power::One => s.sqrt(),
+        _ => power.apply(s.sqrt()),
     };
-    let b = half * cross(dp, e);
-    let den = a_prev * a_here;
-    let w = (cq * a_prev + ci * b + cp * a_here) / den;
-    (w, den.eq(V::zero()))
+    (area, c, px * V::splat(g.ky) - py * V::splat(g.kx))
+}
+
+/// Edge `k` of the first pass ([`edge_terms`], with `D_{k-1}` in `prev`, moved on to `D_k`):
+/// its `c_k` and `B2_k` into `f`, whether its area is of unusual size into `unusual`; its area.
+#[inline(always)]
+fn first_edge<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
+    (g, k): (&VertexData<T>, usize),
+    power: Power<T>,
+    (xs, ys, hi, side): (V, V, V, V),
+    (prev, unusual): (&mut (V, V), &mut V::Mask),
+    (c, b): (&mut [V], &mut [V]),
+) -> V {
+    let d = (xs - V::splat(g.px), ys - V::splat(g.py));
+    let (area, ck, bk) = edge_terms::<T, V, WITH_C>(g, power, d, *prev);
+    // `|A2_k|` where the point is on the polygon's side of the edge's line, negative beyond.
+    let size = area * side;
+    *unusual = *unusual | size.le(V::splat(g.near)) | size.gt(hi);
+    if WITH_C {
+        (c[k], b[k]) = (ck, bk);
+    }
+    *prev = d;
+    area
+}
+
+/// The first pass for the point `(xs, ys)` (scaled), four edges at a time with one division
+/// for their `1 / A2` ([`reciprocals`]; the last `n % 4` by division); returns the mask of
+/// points with an area of unusual size: `side A2_k <= near_k` (outside the polygon, near an
+/// edge's line, or too small for [`reciprocals`], see [`VertexData::near`]) or above `hi`.
+/// Their `1 / A2` are not reliable, and neither are the weights of a point outside or farther
+/// than `sqrt(far2)` from the last vertex (their numerators cancel): the caller takes
+/// [`robust_weights`] for them.
+#[inline(always)]
+fn first_pass<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
+    geometry: &[VertexData<T>],
+    power: Power<T>,
+    (xs, ys): (V, V),
+    (hi, far2, side): (T, T, T),
+    f: &mut FirstPass<'_, V>,
+) -> V::Mask {
+    let n = geometry.len();
+    let (a, q) = (&mut f.a[..n], &mut f.q[..n]);
+    let (c, b) = (&mut f.c[..n], &mut f.b[..n]);
+    let last = &geometry[n - 1];
+    let mut prev = (xs - V::splat(last.px), ys - V::splat(last.py));
+    let mut unusual = (prev.0 * prev.0 + prev.1 * prev.1).gt(V::splat(far2));
+    let point = (xs, ys, V::splat(hi), V::splat(side));
+    let whole = n - n % 4;
+    for k in (0..whole).step_by(4) {
+        let mut group = [V::zero(); 4];
+        for (j, area) in group.iter_mut().enumerate() {
+            let state = (&mut prev, &mut unusual);
+            *area = first_edge::<T, V, WITH_C>(
+                (&geometry[k + j], k + j),
+                power,
+                point,
+                state,
+                (&mut *c, &mut *b),
+            );
+        }
+        a[k..k + 4].copy_from_slice(&group);
+        q[k..k + 4].copy_from_slice(&reciprocals(group));
+    }
+    for k in whole..n {
+        let state = (&mut prev, &mut unusual);
+        let area =
+            first_edge::<T, V, WITH_C>((&geometry[k], k), power, point, state, (&mut *c, &mut *b));
+        (a[k], q[k]) = (area, V::one() / area);
+    }
+    unusual
+}
+
+/// Vertex `k`'s weight (with `p = k - 1` and `nx = k + 1`, cyclically) of [`weights`].
+#[inline(always)]
+fn vertex_weight<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
+    geometry: &[VertexData<T>],
+    f: &FirstPass<'_, V>,
+    (k, p, nx): (usize, usize, usize),
+) -> V {
+    let numerator = if WITH_C {
+        f.c[nx] * f.a[p] + f.c[k] * f.b[k] + f.c[p] * f.a[k]
+    } else {
+        V::splat(geometry[k].corner)
+    };
+    numerator * f.q[p] * f.q[k]
+}
+
+/// The weights `w_k = N_k / (A2_{k-1} A2_k)` (half of Eq. 3's, whose areas are not doubled)
+/// into `w`, with `N_k = c_{k+1} A2_{k-1} + c_k B2_k + c_{k-1} A2_k` (the corner's doubled area
+/// when `c = 1`), from the first pass; their sum.
+#[inline(always)]
+fn weights<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
+    geometry: &[VertexData<T>],
+    f: &FirstPass<'_, V>,
+    w: &mut (impl RowSink<V> + ?Sized),
+) -> V {
+    let n = geometry.len();
+    let first = vertex_weight::<T, V, WITH_C>(geometry, f, (0, n - 1, 1));
+    w.put(0, first);
+    let mut total = first;
+    for k in 1..n - 1 {
+        let weight = vertex_weight::<T, V, WITH_C>(geometry, f, (k, k - 1, k + 1));
+        w.put(k, weight);
+        total = total + weight;
+    }
+    let last = vertex_weight::<T, V, WITH_C>(geometry, f, (n - 1, n - 2, 0));
+    w.put(n - 1, last);
+    total + last
 }
 
 impl<T: Real> FloaterHormannKos<T> {
@@ -102,16 +432,58 @@ impl<T: Real> FloaterHormannKos<T> {
             sign = c.signum();
             turning += c.atan2(-a.dot(&b));
         }
-        if (turning.abs() - T::two_pi()).abs() > tolerance::winding::<T>() {
+        // Every corner turns the same way, so the turning angles add up to 2 pi k with an
+        // integer k >= 1 (to within the rounding of n `atan2`, which in `f32` exceeds any fixed
+        // tolerance for large n): k = 1 exactly when the sum is below 3 pi.
+        if turning.abs() > cast::<T>(3.0) * T::pi() {
             return Err(ShapeError::UnsuitableShape {
                 reason: "the polygon must be strictly convex; it winds more than once".into(),
             });
         }
+        let inv_scale = T::one() / scale;
+        let p: Vec<Point<T, 2>> = vertices.iter().map(|v| v * inv_scale).collect();
+        let (mut lo, mut hi) = (p[0], p[0]);
+        for v in &p {
+            for d in 0..2 {
+                lo[d] = lo[d].min(v[d]);
+                hi[d] = hi[d].max(v[d]);
+            }
+        }
+        let centre = (
+            (lo[0] + hi[0]) / cast::<T>(2.0),
+            (lo[1] + hi[1]) / cast::<T>(2.0),
+        );
+        let diagonal = (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
+        let far = cast::<T>(2.0) * diagonal;
+        let sixteen_eps = tolerance::convex_corner::<T>();
+        let range = ProductRange::new();
+        let geometry = (0..n)
+            .map(|k| {
+                let (prev, next) = (p[(k + n - 1) % n], p[(k + 1) % n]);
+                let (e, spread) = (next - p[k], next - prev);
+                VertexData {
+                    px: p[k][0],
+                    py: p[k][1],
+                    ex: e[0],
+                    ey: e[1],
+                    near: (sixteen_eps * e.norm_squared()).max(range.lo()),
+                    kx: spread[0],
+                    ky: spread[1],
+                    corner: super::cross2(&(p[k] - prev), &spread),
+                }
+            })
+            .collect();
         Ok(Self {
             vertices,
             alpha,
             power: Power::alpha(alpha),
-            inv_scale: T::one() / scale,
+            inv_scale,
+            geometry,
+            range,
+            centre,
+            diagonal,
+            far2: far * far,
+            side: sign,
         })
     }
     /// Wachspress coordinates (`alpha = 0`).
@@ -142,52 +514,85 @@ impl<T: Real> FloaterHormannKos<T> {
     }
 
     /// The offsets of `x` (into `offsets`) and where it is: at a vertex or on an edge (the
-    /// boundary coordinates are then in `out`), or off the boundary.
-    fn locate(&self, x: &Point<T, 2>, offsets: &mut [[T; 3]], out: &mut [T]) -> Location {
+    /// boundary coordinates are then in `out`), or off the boundary; `area` holds the doubled
+    /// areas of the first pass.
+    fn locate(
+        &self,
+        x: &Point<T, 2>,
+        area: &[T],
+        offsets: &mut [[T; 3]],
+        out: &mut [T],
+    ) -> Location {
         let n = self.vertices.len();
         if let Some(vertex) = polygon_offsets(&self.vertices, self.inv_scale, x, offsets, out) {
             return vertex;
         }
-        for i in 0..n {
+        for (i, &a2) in area[..n].iter().enumerate() {
             let j = (i + 1) % n;
             let (di, dj) = (at(offsets, i), at(offsets, j));
-            if on_edge(di, dj) {
+            if on_edge(a2, di, dj) {
                 return edge_coordinates(out, (i, j), (di, dj));
             }
         }
         Location::Off
     }
 
-    /// The homogeneous weights (scaled geometry), into `out`; their sum. `c` is scratch for the
-    /// `c_i = r_i^alpha`.
-    fn raw(&self, offsets: &[[T; 3]], c: &mut [T], out: &mut [T]) -> Result<T, EvalError> {
-        let n = self.vertices.len();
-        for (c, o) in c.iter_mut().zip(offsets) {
-            *c = o[2];
+    /// The first pass ([`first_pass`]) for the scaled point `(xs, ys)`: the points with an
+    /// area of unusual size.
+    #[inline(always)]
+    fn first<V: Num<Scalar = T>>(&self, xs: V, ys: V, f: &mut FirstPass<'_, V>) -> V::Mask {
+        let (g, p, limits) = (
+            &self.geometry,
+            self.power,
+            (self.range.hi(), self.far2, self.side),
+        );
+        if self.power == Power::Zero {
+            first_pass::<T, V, false>(g, p, (xs, ys), limits, f)
+        } else {
+            first_pass::<T, V, true>(g, p, (xs, ys), limits, f)
         }
-        self.power.apply_each(c.iter_mut());
-        let mut total = T::zero();
-        for i in 0..n {
-            let (p, q) = ((i + n - 1) % n, (i + 1) % n);
-            let (w, pole) = weight(
-                (at(offsets, p), at(offsets, i), at(offsets, q)),
-                (c[p], c[i], c[q]),
-            );
-            if pole {
-                return Err(EvalError::Undefined);
-            }
-            out[i] = w;
-            total += w;
-        }
-        Ok(total)
     }
 
-    /// Splits the workspace into the offsets (`[x, y, r]` per vertex) and the `c_i`.
+    /// The weights ([`weights`]) from the first pass, into `w`; their sum.
+    #[inline(always)]
+    fn weights<V: Num<Scalar = T>>(
+        &self,
+        f: &FirstPass<'_, V>,
+        w: &mut (impl RowSink<V> + ?Sized),
+    ) -> V {
+        if self.power == Power::Zero {
+            weights::<T, V, false>(&self.geometry, f, w)
+        } else {
+            weights::<T, V, true>(&self.geometry, f, w)
+        }
+    }
+
+    /// The first pass for `x`; whether `x` has an area of unusual size.
+    fn first_at<'a>(&self, x: &Point<T, 2>, scratch: &'a mut [T]) -> (FirstPass<'a, T>, bool) {
+        let mut f = FirstPass::split(scratch, self.vertices.len());
+        let unusual = self.first(x[0] * self.inv_scale, x[1] * self.inv_scale, &mut f);
+        (f, unusual)
+    }
+
+    /// [`robust_weights`] at `x`, from the first pass's areas and the offsets of [`locate`].
+    fn robust(
+        &self,
+        x: &Point<T, 2>,
+        a: &mut [T],
+        offsets: &[[T; 3]],
+        out: &mut [T],
+    ) -> Result<Robust<T>, EvalError> {
+        let xs = (x[0] * self.inv_scale, x[1] * self.inv_scale);
+        robust_weights(self, xs, a, offsets, out)
+    }
+
+    /// Splits the workspace into the offsets (`[x, y, r]` per vertex) and `4 n` scalars for
+    /// the first pass.
     fn scratch<'a>(&self, workspace: &'a mut Workspace<T, 2>) -> (&'a mut [[T; 3]], &'a mut [T]) {
         let n = self.vertices.len();
-        let (_, scalars) = workspace.buffers(0, 4 * n);
-        let (offsets, c) = scalars.split_at_mut(3 * n);
-        (offsets.as_chunks_mut::<3>().0, c)
+        let (_, scalars) = workspace.buffers(0, 7 * n);
+        let (offsets, rest) = scalars.split_at_mut(3 * n);
+        (offsets.as_chunks_mut::<3>().0, rest)
     }
 }
 
@@ -204,11 +609,20 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
         out: &mut [T],
     ) -> Result<(), EvalError> {
         check_query(x, out, self.vertices.len())?;
-        let (offsets, c) = self.scratch(workspace);
-        if self.locate(x, offsets, out).on_boundary() {
-            return Ok(());
-        }
-        let total = self.raw(offsets, c, out)?;
+        let (offsets, scratch) = self.scratch(workspace);
+        let (f, unusual) = self.first_at(x, scratch);
+        // Only a point near an edge's line can be on the boundary.
+        let total = if unusual {
+            if self.locate(x, f.a, offsets, out).on_boundary() {
+                return Ok(());
+            }
+            match self.robust(x, f.a, offsets, out)? {
+                Robust::Weights(total, _) => total,
+                Robust::OnEdge(_) => return Ok(()),
+            }
+        } else {
+            self.weights(&f, out)
+        };
         normalize(out, total)
     }
 
@@ -233,23 +647,41 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
         out: &mut [T],
     ) -> Result<T, EvalError> {
         check_query(x, out, self.vertices.len())?;
-        let (offsets, c) = self.scratch(workspace);
-        if let Some(error) = self.locate(x, offsets, out).boundary_error(|v| v) {
+        let (offsets, scratch) = self.scratch(workspace);
+        let (f, unusual) = self.first_at(x, scratch);
+        if let Some(error) = self.locate(x, f.a, offsets, out).boundary_error(|v| v) {
             return Err(error);
         }
-        self.raw(offsets, c, out)?;
-        // Undo the scaling: c ~ L^alpha, numerator ~ L^2, denominator ~ L^4.
-        let unit = (T::one() / self.inv_scale).powf(self.alpha - cast::<T>(2.0));
+        // Undo the scaling (c ~ L^alpha, numerator ~ L^2, denominator ~ L^4) and the doubled
+        // areas (a factor 2, exact).
+        let unit = (T::one() / self.inv_scale).powf(self.alpha - cast::<T>(2.0)) * cast::<T>(2.0);
+        if unusual {
+            let factor = match self.robust(x, f.a, offsets, out)? {
+                Robust::Weights(_, factor) => factor,
+                Robust::OnEdge(location) => {
+                    return Err(location
+                        .boundary_error(|v| v)
+                        .unwrap_or(EvalError::Undefined))
+                }
+            };
+            let mut total = T::zero();
+            for o in out.iter_mut() {
+                *o = *o / factor * unit;
+                total += *o;
+            }
+            return Ok(total);
+        }
+        self.weights(&f, out);
         Ok(rescale(out, unit))
     }
 }
 
-/// [`FloaterHormannKos::locate`], [`FloaterHormannKos::raw`] and the normalization for
-/// [`LANES`] points at once, through the same formulas; lanes at a vertex, on an edge, at a
-/// pole or not finite are handed back.
+/// [`FloaterHormannKos::evaluate`] for [`LANES`] points at once, through the same passes;
+/// lanes with an area of unusual size (near an edge's line: possibly on the boundary or at a
+/// pole), or not finite, are handed back.
 impl<T: Real> BlockKernel<T, 2> for FloaterHormannKos<T> {
     fn block_scratch_len(&self) -> usize {
-        polygon_block_len(self.vertices.len())
+        4 * self.vertices.len()
     }
 
     #[inline(always)]
@@ -260,41 +692,21 @@ impl<T: Real> BlockKernel<T, 2> for FloaterHormannKos<T> {
         scratch: &mut [Lanes<T>],
     ) -> u32 {
         let n = self.vertices.len();
-        let PolygonBlock {
-            redo,
-            offsets,
-            rest: weights,
-            at_vertex,
-            ..
-        } = match polygon_block(&self.vertices, self.inv_scale, x, &rows, scratch) {
-            Ok(block) => block,
-            Err(all) => return all,
-        };
-        let mut boundary = at_vertex;
-        for i in 0..n {
-            let j = if i + 1 < n { i + 1 } else { 0 };
-            boundary = boundary | on_edge(at(offsets, i), at(offsets, j));
+        let redo = kernel::unusable_lanes(x, &rows, n);
+        if redo != 0 || scratch.len() != 4 * n {
+            return ALL_LANES;
         }
-        // The c_i replace the distances (which the weights do not use).
-        self.power.apply_each(offsets.iter_mut().map(|o| &mut o[2]));
-        let offsets = &*offsets;
-        let mut total = Lanes::zero();
-        let mut pole = LaneMask::splat(false);
-        for (i, w) in weights.iter_mut().enumerate() {
-            let p = if i == 0 { n - 1 } else { i - 1 };
-            let q = if i + 1 < n { i + 1 } else { 0 };
-            let (weight, at_pole) = weight(
-                (at(offsets, p), at(offsets, i), at(offsets, q)),
-                (offsets[p][2], offsets[i][2], offsets[q][2]),
-            );
-            pole = pole | at_pole;
-            *w = weight;
-            total = total + weight;
+        let mut f = FirstPass::split(scratch, n);
+        let xs = Lanes(x.map(|p| p[0] * self.inv_scale));
+        let ys = Lanes(x.map(|p| p[1] * self.inv_scale));
+        let redo = self.first(xs, ys, &mut f).bits();
+        if redo == ALL_LANES {
+            return redo;
         }
+        let mut rows = BlockRows::new(rows, n);
+        let total = self.weights(&f, &mut rows);
         // Normalize, as `normalize` does.
-        let usable = !(LaneMask::from_bits(redo) | boundary | pole)
-            & !total.eq(Lanes::zero())
-            & total.is_finite();
-        redo | kernel::write_rows(rows, weights, total, usable, normalized)
+        let usable = !LaneMask::from_bits(redo) & !total.eq(Lanes::zero()) & total.is_finite();
+        redo | rows.normalize(total, usable, normalized)
     }
 }

@@ -15,6 +15,7 @@ mod classic_independent;
 mod deform;
 mod dual_numbers;
 mod errors;
+mod fhk_reliability;
 mod fuzz_constructors;
 mod gradient_accuracy;
 mod gradient_properties;
