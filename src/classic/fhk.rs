@@ -15,6 +15,8 @@ use crate::shape::power_of_two_scale;
 use crate::tolerance;
 use crate::{cast, Point, Real};
 
+mod gradient;
+
 /// The Floater–Hormann–Kós family of coordinates for a **strictly convex** polygon, with
 /// `c_i = r_i^alpha` (`r_i = |P_i - X|`):
 ///
@@ -52,10 +54,19 @@ fn on_edge<V: Num>(di: Offset<V>, dj: Offset<V>) -> V::Mask {
 /// The weight `w_i` of vertex `i` from the offsets of its neighbours `p = i - 1`, `q = i + 1`
 /// and the `c` of the three; and whether it is at a pole (`A_{i-1} A_i = 0`).
 #[inline(always)]
-fn weight<V: Num>(
+fn weight<V: Num>(offsets: (Offset<V>, Offset<V>, Offset<V>), c: (V, V, V)) -> (V, V::Mask) {
+    let (numerator, a_prev, a_here) = weight_terms(offsets, c);
+    let den = a_prev * a_here;
+    (numerator / den, den.eq(V::zero()))
+}
+
+/// The numerator `c_{i+1} A_{i-1} + c_i B_i + c_{i-1} A_i` of [`weight`] and the two areas
+/// `A_{i-1}`, `A_i` of its denominator.
+#[inline(always)]
+fn weight_terms<V: Num>(
     (dp, di, dq): (Offset<V>, Offset<V>, Offset<V>),
     (cp, ci, cq): (V, V, V),
-) -> (V, V::Mask) {
+) -> (V, V, V) {
     let half = V::splat(cast::<V::Scalar>(0.5));
     let a_prev = half * cross(dp, di);
     let a_here = half * cross(di, dq);
@@ -66,10 +77,16 @@ fn weight<V: Num>(
         y: dp.y - dq.y,
         r: V::zero(),
     };
-    let b = half * cross(dp, e);
-    let den = a_prev * a_here;
-    let w = (cq * a_prev + ci * b + cp * a_here) / den;
-    (w, den.eq(V::zero()))
+    // From the nearer of P_{i-1}, P_{i+1} (the same cross product, as X - P_{i-1} and X - P_{i+1}
+    // differ by a multiple of e), so that it keeps its digits next to either.
+    let nearer = dq.r.lt(dp.r);
+    let near = Offset {
+        x: V::select(nearer, dq.x, dp.x),
+        y: V::select(nearer, dq.y, dp.y),
+        r: V::zero(),
+    };
+    let b = half * cross(near, e);
+    (cq * a_prev + ci * b + cp * a_here, a_prev, a_here)
 }
 
 impl<T: Real> FloaterHormannKos<T> {
@@ -210,6 +227,20 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
         }
         let total = self.raw(offsets, c, out)?;
         normalize(out, total)
+    }
+
+    /// The coordinates at `x` (as [`evaluate`](Self::evaluate)) and their gradients, accurate
+    /// next to the edges and vertices too; fails as `evaluate` does (at a pole), and with
+    /// [`EvalError::OnBoundary`] on an edge (edge `i` runs from vertex `i` to `i + 1`) or at a
+    /// vertex (the edge that starts there), where the gradient jumps.
+    fn evaluate_with_gradients(
+        &self,
+        x: &Point<T, 2>,
+        workspace: &mut Workspace<T, 2>,
+        out: &mut [T],
+        gradients: &mut [T],
+    ) -> Result<(), EvalError> {
+        self.gradients(x, workspace, out, gradients)
     }
 
     /// The coordinates at many points, equal bit for bit to [`evaluate`](Self::evaluate) at

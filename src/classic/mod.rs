@@ -15,12 +15,13 @@ pub use fhk::FloaterHormannKos;
 pub use mvc2d::MeanValue2d;
 pub use mvc3d::MeanValue3d;
 
+use crate::dual::Dual;
 use crate::error::{EvalError, ShapeError};
 use crate::kernel;
 use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
 use crate::located::{unit_coordinates, Location};
 use crate::num::{Mask, Num};
-use crate::tolerance::largest_finite;
+use crate::tolerance::{self, largest_finite};
 use crate::{Point, Real};
 
 /// Checks a closed polygon's vertices: at least three, finite, no zero-length edge.
@@ -227,4 +228,61 @@ pub(crate) fn polygon_block<'a, T: Real>(
 pub(crate) fn at<V: Copy>(triples: &[[V; 3]], k: usize) -> Offset<V> {
     let [x, y, r] = triples[k];
     Offset { x, y, r }
+}
+
+/// The distance within which a point's gradient is taken at the same direction from the vertex
+/// (in units of the polygon's size): [`tolerance::gradient_pull`], or `eps^2` for a type whose
+/// range does not reach it.
+pub(crate) fn pull_distance<T: Real>() -> T {
+    let p = tolerance::gradient_pull::<T>();
+    if p > T::zero() {
+        p
+    } else {
+        T::default_epsilon() * T::default_epsilon()
+    }
+}
+
+/// The index of the largest of `values` (the first on ties).
+fn arg_max<T: Real>(values: impl Iterator<Item = T>) -> usize {
+    let mut best = (0, -T::one());
+    for (i, v) in values.enumerate() {
+        if v > best.1 {
+            best = (i, v);
+        }
+    }
+    best.0
+}
+
+/// Writes `grad lambda_k = (grad w_k - lambda_k grad W) / W` for every vertex but the one with
+/// the largest coordinate, and that one as minus the sum of the others (so that next to a
+/// vertex, where its weight's gradient is large and its coordinate near 1, nothing cancels).
+/// Whether every gradient is finite.
+pub(crate) fn quotient_gradients<T: Real, const N: usize>(
+    weights: &[Dual<T, N>],
+    total: Dual<T, N>,
+    gradients: &mut [T],
+) -> bool {
+    let inv = T::one() / total.v;
+    if !(inv.is_finite() && total.v != T::zero()) {
+        return false;
+    }
+    let dominant = arg_max(weights.iter().map(|w| (w.v * inv).abs()));
+    let mut sum = [T::zero(); N];
+    let mut ok = true;
+    for (v, (row, w)) in gradients.chunks_exact_mut(N).zip(weights).enumerate() {
+        if v == dominant {
+            continue;
+        }
+        let l = w.v * inv;
+        for k in 0..N {
+            let g = (w.g[k] - l * total.g[k]) * inv;
+            row[k] = g;
+            sum[k] += g;
+            ok &= g.is_finite();
+        }
+    }
+    for k in 0..N {
+        gradients[dominant * N + k] = -sum[k];
+    }
+    ok
 }

@@ -14,6 +14,8 @@ use crate::shape::power_of_two_scale;
 use crate::tolerance::{self, largest_finite};
 use crate::{cast, Point, Real};
 
+mod gradient;
+
 /// Mean value coordinates for a closed polygon, convex or not, on the whole plane
 /// (Hormann & Floater 2006):
 ///
@@ -282,6 +284,20 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
             }
             Ok(_) => self.far(x, offsets, tans, out),
         }
+    }
+
+    /// The coordinates at `x` (as [`evaluate`](Self::evaluate)) and their gradients, accurate
+    /// at any distance from the polygon (next to an edge or a vertex too); fails as `evaluate`
+    /// does, and with [`EvalError::OnBoundary`] on an edge (edge `i` runs from vertex `i` to
+    /// `i + 1`) or at a vertex (the edge that starts there), where the gradient jumps.
+    fn evaluate_with_gradients(
+        &self,
+        x: &Point<T, 2>,
+        workspace: &mut Workspace<T, 2>,
+        out: &mut [T],
+        gradients: &mut [T],
+    ) -> Result<(), EvalError> {
+        self.gradients(x, workspace, out, gradients)
     }
 
     /// The coordinates at many points, equal bit for bit to [`evaluate`](Self::evaluate) at

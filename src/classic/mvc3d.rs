@@ -4,11 +4,14 @@ use super::mvc2d::power_of_two_near;
 use super::{normalize, rescale};
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
-use crate::located::{unit_coordinates, Location};
+use crate::located::Location;
+use crate::num::Num;
 use crate::shape::{power_of_two_scale, ControlShape};
 use crate::tolerance;
 use crate::{cast, Point, Real};
 use std::collections::HashMap;
+
+mod gradient;
 
 /// Mean value coordinates for a closed, consistently oriented triangle mesh (Ju, Schaefer &
 /// Warren 2005): the weights are `w_k = sum over triangles T at P_k of t_k(T)`, where, with
@@ -93,39 +96,73 @@ struct Rules<T> {
 /// rescaled and every triangle uses Radon's rule.
 const RESCALE_BEYOND: f64 = 1048576.0; // 2^20
 
-/// What [`MeanValue3d::compute`] found.
-enum Outcome<T> {
+/// What [`MeanValue3d::compute`] found (weights `V`: scalars or duals).
+enum Outcome<V, T> {
     /// `out` holds the coordinates of a point at a vertex or on a triangle.
     Boundary(Location),
     /// `out` holds the weights in units where the mesh's size is `1 / ratio` (a power of two);
     /// `sum` is their sum.
-    Weights { sum: T, ratio: T },
+    Weights { sum: V, ratio: T },
     /// The differences `P - X` overflow.
     OutOfRange,
 }
 
-/// `atan(z) / z`.
-fn atan_ratio<T: Real>(z: T) -> T {
-    if z == T::zero() {
-        T::one()
+/// What the 3D mean value formulas need beyond [`Num`], for one point: the value to branch on,
+/// the arctangents and `hypot`. Implemented by the scalar and by its dual numbers (for the
+/// gradients, [`crate::dual::Dual`]).
+pub(crate) trait Smooth: Num<Mask = bool> {
+    /// The value (without derivatives).
+    fn value(self) -> Self::Scalar;
+    /// `atan(self)`.
+    fn atan(self) -> Self;
+    /// `atan2(self, x)`, the angle of `(x, self)`.
+    fn atan2(self, x: Self) -> Self;
+    /// `sqrt(self^2 + other^2)` without overflow.
+    fn hypot(self, other: Self) -> Self;
+}
+
+impl<T: Real> Smooth for T {
+    #[inline(always)]
+    fn value(self) -> T {
+        self
+    }
+    #[inline(always)]
+    fn atan(self) -> T {
+        nalgebra::ComplexField::atan(self)
+    }
+    #[inline(always)]
+    fn atan2(self, x: T) -> T {
+        nalgebra::RealField::atan2(self, x)
+    }
+    #[inline(always)]
+    fn hypot(self, other: T) -> T {
+        nalgebra::ComplexField::hypot(self, other)
+    }
+}
+
+/// `atan(z) / z` (from the series of [`atan_deficit`] for small `z`, so that its derivative
+/// does not cancel either).
+fn atan_ratio<V: Smooth>(z: V) -> V {
+    if z.value().abs() < cast::<V::Scalar>(0.5) {
+        V::one() - atan_deficit(z)
     } else {
         z.atan() / z
     }
 }
 
 /// `1 - atan(z) / z`, without cancellation for small `z` (its series below 1/2).
-fn atan_deficit<T: Real>(z: T) -> T {
-    if z.abs() < cast::<T>(0.5) {
+fn atan_deficit<V: Smooth>(z: V) -> V {
+    if z.value().abs() < cast::<V::Scalar>(0.5) {
         // z^2/3 - z^4/5 + z^6/7 - ..., 24 terms (the next is below 1e-16).
         let z2 = z * z;
-        let mut sum = T::zero();
+        let mut sum = V::zero();
         for n in (1..=24).rev() {
-            let term = T::one() / cast::<T>((2 * n + 1) as f64);
-            sum = (if n % 2 == 1 { term } else { -term }) + z2 * sum;
+            let term = cast::<V::Scalar>(1.0 / (2 * n + 1) as f64);
+            sum = V::splat(if n % 2 == 1 { term } else { -term }) + z2 * sum;
         }
         z2 * sum
     } else {
-        T::one() - z.atan() / z
+        V::one() - z.atan() / z
     }
 }
 
@@ -309,119 +346,142 @@ impl<T: Real> MeanValue3d<T> {
             .unwrap_or(0)
     }
 
-    /// Unnormalized weights into `out` (see [`Outcome`]); `diffs` and `dist` receive `P - X` and
-    /// `|P - X|` in the same units.
-    fn compute(
+    /// Unnormalized weights into `out` (see [`Outcome`]) from `diff(k) = P_k - X` (in the
+    /// user's units, for one point: scalars, or duals for the gradients); `diffs` and `dist`
+    /// receive `P - X` and `|P - X|` in the units of the weights. For the `gradients`, each
+    /// quadrature rule is used up to a 4 times smaller distance (the derivatives' integrands
+    /// are one power of the distance more peaked), and a point is on a triangle only within
+    /// rounding of its distance to the triangle's nearest vertex (so that the gradients stay
+    /// defined arbitrarily close to a vertex, where the values are the vertex's).
+    fn compute<V: Smooth<Scalar = T>>(
         &self,
-        x: &Point<T, 3>,
-        diffs: &mut [Point<T, 3>],
-        dist: &mut [T],
-        out: &mut [T],
-    ) -> Outcome<T> {
-        for ((a, d), v) in diffs
-            .iter_mut()
-            .zip(dist.iter_mut())
-            .zip(self.shape.vertices())
-        {
-            *a = (v - x) * self.inv_scale;
-            *d = a.norm();
+        diff: impl Fn(usize) -> [V; 3],
+        gradients: bool,
+        diffs: &mut [[V; 3]],
+        dist: &mut [V],
+        out: &mut [V],
+    ) -> Outcome<V, T> {
+        for (k, (a, d)) in diffs.iter_mut().zip(dist.iter_mut()).enumerate() {
+            *a = diff(k).map(|c| c.scale(self.inv_scale));
+            *d = norm(a);
         }
-        if let Some(v) = dist.iter().position(|d| *d == T::zero()) {
-            unit_coordinates(out, v);
+        if let Some(v) = dist.iter().position(|d| d.value() == T::zero()) {
+            out.iter_mut().for_each(|o| *o = V::zero());
+            out[v] = V::one();
             return Outcome::Boundary(Location::Vertex(v));
         }
-        out.iter_mut().for_each(|o| *o = T::zero());
+        out.iter_mut().for_each(|o| *o = V::zero());
         let limit = cast::<T>(RESCALE_BEYOND);
-        let rescale = dist.iter().any(|d| !d.is_finite() || *d > limit);
+        let rescale = dist
+            .iter()
+            .any(|d| !d.value().is_finite() || d.value() > limit);
         let ratio = if rescale {
-            self.rescale(x, diffs, dist)
+            self.rescale(&diff, diffs, dist)
         } else {
             Some(T::one())
         };
         let Some(ratio) = ratio else {
             return Outcome::OutOfRange;
         };
+        let finer = cast::<T>(if gradients { 16.0 } else { 1.0 });
         for (ti, t) in self.triangles.iter().enumerate() {
             let a = t.vertices.map(|v| diffs[v]);
             let d = t.vertices.map(|v| dist[v]);
+            let snap = if gradients {
+                (d[nearest(&d)].value() / t.radius).min(T::one())
+            } else {
+                T::one()
+            };
             let contribution = if rescale {
                 self.quadrature(&self.rules.farthest, t, &a, &d)
             } else {
-                let centre = (a[0] + a[1] + a[2]) / cast::<T>(3.0);
-                let q2 = centre.norm_squared() / (t.radius * t.radius);
+                let third = cast::<T>(3.0);
+                let centre: [T; 3] = std::array::from_fn(|c| {
+                    (a[0][c].value() + a[1][c].value() + a[2][c].value()) / third
+                });
+                let q2 = (centre[0] * centre[0] + centre[1] * centre[1] + centre[2] * centre[2])
+                    / (t.radius * t.radius);
                 if q2 < cast::<T>(25.0) {
-                    match Self::closed_form(t, &a, &d) {
+                    match Self::closed_form(t, &a, &d, snap) {
                         Ok(c) => c,
                         Err(bary) => {
-                            out.iter_mut().for_each(|o| *o = T::zero());
+                            out.iter_mut().for_each(|o| *o = V::zero());
                             for k in 0..3 {
-                                out[t.vertices[k]] = bary[k];
+                                out[t.vertices[k]] = V::splat(bary[k]);
                             }
                             return Outcome::Boundary(Location::Facet(ti));
                         }
                     }
-                } else if q2 < cast::<T>(256.0) {
+                } else if q2 < cast::<T>(256.0) * finer {
                     self.quadrature(&self.rules.near, t, &a, &d)
-                } else if q2 < cast::<T>(16384.0) {
+                } else if q2 < cast::<T>(16384.0) * finer {
                     self.quadrature(&self.rules.middle, t, &a, &d)
-                } else if q2 < cast::<T>(262144.0) {
+                } else if q2 < cast::<T>(262144.0) * finer {
                     self.quadrature(&self.rules.far, t, &a, &d)
                 } else {
                     self.quadrature(&self.rules.farthest, t, &a, &d)
                 }
             };
             for k in 0..3 {
-                out[t.vertices[k]] += contribution[k];
+                out[t.vertices[k]] = out[t.vertices[k]] + contribution[k];
             }
         }
-        let sum = out.iter().fold(T::zero(), |a, b| a + *b);
+        let sum = out.iter().fold(V::zero(), |a, b| a + *b);
         Outcome::Weights { sum, ratio }
     }
 
     /// `P - X` and `|P - X|` again, divided by a power of two `s` near the largest difference
     /// (in the user's units), so that no square overflows; returns `L / s` (`L` the mesh's
     /// size), or `None` if a difference overflows.
-    fn rescale(&self, x: &Point<T, 3>, diffs: &mut [Point<T, 3>], dist: &mut [T]) -> Option<T> {
+    fn rescale<V: Smooth<Scalar = T>>(
+        &self,
+        diff: &impl Fn(usize) -> [V; 3],
+        diffs: &mut [[V; 3]],
+        dist: &mut [V],
+    ) -> Option<T> {
         let mut largest = T::zero();
-        for (a, v) in diffs.iter_mut().zip(self.shape.vertices()) {
-            *a = v - x;
-            largest = largest.max(a.iter().fold(T::zero(), |m, c| m.max(c.abs())));
+        for (k, a) in diffs.iter_mut().enumerate() {
+            *a = diff(k);
+            largest = largest.max(a.iter().fold(T::zero(), |m, c| m.max(c.value().abs())));
         }
         if !largest.is_finite() {
             return None;
         }
         let inv_s = T::one() / power_of_two_near(largest);
         for (a, d) in diffs.iter_mut().zip(dist.iter_mut()) {
-            *a *= inv_s;
-            *d = a.norm();
+            *a = a.map(|c| c.scale(inv_s));
+            *d = norm(a);
         }
         Some(inv_s / self.inv_scale)
     }
 
     /// `t_k = h ∫_T b_k / |P - X|^4 dA` by the quadrature `rule` (`a_k = P_k - X`).
-    fn quadrature(
+    fn quadrature<V: Smooth<Scalar = T>>(
         &self,
         rule: &Rule<T>,
         t: &Triangle<T>,
-        a: &[Point<T, 3>; 3],
-        d: &[T; 3],
-    ) -> [T; 3] {
+        a: &[[V; 3]; 3],
+        d: &[V; 3],
+    ) -> [V; 3] {
         let near = nearest(d);
-        let scale = t.normal.dot(&a[near]) * t.area;
-        let mut acc = [T::zero(); 3];
+        let scale = dot(&t.normal, &a[near]).scale(t.area);
+        let mut acc = [V::zero(); 3];
         for (b, w) in rule {
-            let aq = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-            let r2 = aq.norm_squared();
-            let f = *w / (r2 * r2);
+            let aq: [V; 3] = std::array::from_fn(|c| {
+                a[0][c].scale(b[0]) + a[1][c].scale(b[1]) + a[2][c].scale(b[2])
+            });
+            let r2 = norm_squared(&aq);
+            let f = V::splat(*w) / (r2 * r2);
             for k in 0..3 {
-                acc[k] += f * b[k];
+                acc[k] = acc[k] + f.scale(b[k]);
             }
         }
         acc.map(|v| v * scale)
     }
 
     /// `t_k = h ∫_T b_k / |P - X|^4 dA` in closed form, or `Err` with the barycentric
-    /// coordinates of the foot of `X` if `X` is on the triangle (within `on_triangle`).
+    /// coordinates of the foot of `X` if `X` is on the triangle (within `on_triangle` times
+    /// `snap`).
     ///
     /// In the triangle's plane, with `f` the foot of `X`, `delta_k` the distance of `f` from
     /// edge `k` (positive inside), `nu_k` the edge's outward normal and `rho^2 = |P - f|^2 + h^2`:
@@ -432,93 +492,145 @@ impl<T: Real> MeanValue3d<T> {
     /// partial fractions of `K_e` divided by `h^2` analytically. Every projection is taken from
     /// the nearest vertex (or the nearer end of an edge), so that the rounding of `P - X` does
     /// not dominate next to a vertex or an edge.
-    fn closed_form(t: &Triangle<T>, a: &[Point<T, 3>; 3], d: &[T; 3]) -> Result<[T; 3], [T; 3]> {
-        let signed = t.normal.dot(&a[nearest(d)]);
+    fn closed_form<V: Smooth<Scalar = T>>(
+        t: &Triangle<T>,
+        a: &[[V; 3]; 3],
+        d: &[V; 3],
+        snap: T,
+    ) -> Result<[V; 3], [T; 3]> {
+        let (signed, delta, start) = Self::foot(t, a, d);
         let h = signed.abs();
-        let mut delta = [T::zero(); 3];
-        let mut start = [T::zero(); 3];
-        for k in 0..3 {
-            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-            if d[i] <= d[j] {
-                delta[k] = t.outward[k].dot(&a[i]);
-                start[k] = t.along[k].dot(&a[i]);
-            } else {
-                delta[k] = t.outward[k].dot(&a[j]);
-                start[k] = t.along[k].dot(&a[j]) - t.length[k];
-            }
-        }
-        if h <= t.on_triangle && delta.iter().all(|&e| e >= -t.on_triangle) {
-            let b: [T; 3] = std::array::from_fn(|k| delta[k].max(T::zero()) / t.height[k]);
+        let zero = T::zero();
+        let on = t.on_triangle * snap;
+        if h.value() <= on && delta.iter().all(|e| e.value() >= -on) {
+            let b: [T; 3] = std::array::from_fn(|k| delta[k].value().max(zero) / t.height[k]);
             let s = b[0] + b[1] + b[2];
             return Err(b.map(|v| v / s));
         }
-        let two = cast::<T>(2.0);
-        let half = cast::<T>(0.5);
+        let two = V::splat(cast::<T>(2.0));
+        let half = V::splat(cast::<T>(0.5));
         // J_e = angle subtended / distance to the line, finite when that distance vanishes.
-        let j: [T; 3] = std::array::from_fn(|k| {
+        let j: [V; 3] = std::array::from_fn(|k| {
             let dist = delta[k].hypot(h);
-            let (len, s1) = (t.length[k], start[k]);
+            let (len, s1) = (V::splat(t.length[k]), start[k]);
             let den = dist * dist + s1 * (s1 + len);
-            if den > T::zero() {
+            if den.value() > zero {
                 atan_ratio(dist * len / den) * len / den
             } else {
                 (dist * len).atan2(den) / dist
             }
         });
-        let i0 = if delta.iter().all(|&e| e >= T::zero()) {
-            (0..3).fold(T::zero(), |acc, k| acc + delta[k] * j[k]) / (two * h * h)
+        let i0 = if delta.iter().all(|e| e.value() >= zero) {
+            (0..3).fold(V::zero(), |acc, k| acc + delta[k] * j[k]) / (two * h * h)
         } else {
-            let mut sum = T::zero();
+            let mut sum = V::zero();
             for k in 0..3 {
-                if delta[k] == T::zero() {
+                if delta[k].value() == zero {
                     continue;
                 }
-                let (len, s1) = (t.length[k], start[k]);
+                let (len, s1) = (V::splat(t.length[k]), start[k]);
                 let s2 = s1 + len;
                 let a = delta[k].abs();
                 let b = a.hypot(h);
                 let ab = a * b;
                 let angle = (a * len).atan2(a * a + s1 * s2);
-                let z = |s: T| s * h * h / ((a + b) * (ab + s * s));
+                let z = |s: V| s * h * h / ((a + b) * (ab + s * s));
                 let (q1, q2) = (ab + s1 * s1, ab + s2 * s2);
                 let diff = len * (ab - s1 * s2) / (q1 * q2)
                     - (s2 * atan_deficit(z(s2)) / q2 - s1 * atan_deficit(z(s1)) / q1);
-                sum += delta[k] * (angle + a * diff) / (ab * (a + b));
+                sum = sum + delta[k] * (angle + a * diff) / (ab * (a + b));
             }
             -half * sum
         };
-        let i1 = (t.outward[0] * j[0] + t.outward[1] * j[1] + t.outward[2] * j[2]) * -half;
+        let i1: [V; 3] = std::array::from_fn(|c| {
+            (j[0].scale(t.outward[0][c])
+                + j[1].scale(t.outward[1][c])
+                + j[2].scale(t.outward[2][c]))
+                * -half
+        });
         Ok(std::array::from_fn(|k| {
-            signed * (delta[k] * i0 - t.outward[k].dot(&i1)) / t.height[k]
+            signed * (delta[k] * i0 - dot(&t.outward[k], &i1)) / V::splat(t.height[k])
         }))
+    }
+
+    /// Where the foot `f` of `X` is in the triangle's plane: the signed height `n . (P - X)`,
+    /// the distances `delta_k` of `f` from the edges (positive inside) and the positions
+    /// `start_k` of `f` along them from their first vertex (negated), each from the vertex (or
+    /// the end of the edge) nearest to `X`, so that they keep their digits next to it.
+    fn foot<V: Smooth<Scalar = T>>(
+        t: &Triangle<T>,
+        a: &[[V; 3]; 3],
+        d: &[V; 3],
+    ) -> (V, [V; 3], [V; 3]) {
+        let signed = dot(&t.normal, &a[nearest(d)]);
+        let mut delta = [V::zero(); 3];
+        let mut start = [V::zero(); 3];
+        for k in 0..3 {
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            if d[i].value() <= d[j].value() {
+                delta[k] = dot(&t.outward[k], &a[i]);
+                start[k] = dot(&t.along[k], &a[i]);
+            } else {
+                delta[k] = dot(&t.outward[k], &a[j]);
+                start[k] = dot(&t.along[k], &a[j]) - V::splat(t.length[k]);
+            }
+        }
+        (signed, delta, start)
     }
 
     /// `W`, from `sum_k w_k` or from `sum_k w_k (P_k - c).u / |X - c|`, whichever cancels less
     /// (`diffs` as [`Self::compute`] left them, in units of `1 / ratio` times the mesh's size).
-    fn total(&self, out: &[T], diffs: &[Point<T, 3>], sum: T, ratio: T) -> T {
-        let plain_abs = out.iter().fold(T::zero(), |m, w| m + w.abs());
-        let e = self.offsets[0] * ratio - diffs[0];
-        let distance = e.norm();
-        if !(distance > T::zero() && distance.is_finite()) {
+    fn total<V: Smooth<Scalar = T>>(&self, out: &[V], diffs: &[[V; 3]], sum: V, ratio: T) -> V {
+        let plain_abs = out.iter().fold(T::zero(), |m, w| m + w.value().abs());
+        let e: [V; 3] = std::array::from_fn(|c| V::splat(self.offsets[0][c] * ratio) - diffs[0][c]);
+        let distance = norm(&e);
+        if !(distance.value() > T::zero() && distance.value().is_finite()) {
             return sum;
         }
-        let u = e / distance;
-        let (mut moment, mut moment_abs) = (T::zero(), T::zero());
+        let u = e.map(|c| c / distance);
+        let (mut moment, mut moment_abs) = (V::zero(), T::zero());
         for (w, o) in out.iter().zip(&self.offsets) {
-            let t = *w * o.dot(&u);
-            moment += t;
-            moment_abs += t.abs();
+            let t = *w * dot(o, &u);
+            moment = moment + t;
+            moment_abs += t.value().abs();
         }
-        if moment_abs * sum.abs() < plain_abs * moment.abs() {
-            moment * ratio / distance
+        if moment_abs * sum.value().abs() < plain_abs * moment.value().abs() {
+            moment.scale(ratio) / distance
         } else {
             sum
         }
     }
+
+    /// Splits the workspace into the differences (`[x, y, z]` per vertex) and the distances.
+    fn scratch<'a>(&self, workspace: &'a mut Workspace<T, 3>) -> (&'a mut [[T; 3]], &'a mut [T]) {
+        let n = self.vertex_count();
+        let (_, scalars) = workspace.buffers(0, 4 * n);
+        let (diffs, dist) = scalars.split_at_mut(3 * n);
+        (diffs.as_chunks_mut::<3>().0, dist)
+    }
+}
+
+/// `c . a` for a constant vector `c`.
+#[inline(always)]
+fn dot<V: Num>(c: &Point<V::Scalar, 3>, a: &[V; 3]) -> V {
+    a[0].scale(c[0]) + a[1].scale(c[1]) + a[2].scale(c[2])
+}
+
+/// `|a|^2`.
+#[inline(always)]
+fn norm_squared<V: Num>(a: &[V; 3]) -> V {
+    a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
+}
+
+/// `|a|`.
+#[inline(always)]
+fn norm<V: Num>(a: &[V; 3]) -> V {
+    norm_squared(a).sqrt()
 }
 
 /// The position of the smallest of three distances.
-fn nearest<T: Real>(d: &[T; 3]) -> usize {
+fn nearest<V: Smooth>(d: &[V; 3]) -> usize {
+    let d = d.map(|d| d.value());
     if d[0] <= d[1] && d[0] <= d[2] {
         0
     } else if d[1] <= d[2] {
@@ -544,8 +656,12 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
     ) -> Result<(), EvalError> {
         let n = self.vertex_count();
         check_query(x, out, n)?;
-        let (diffs, dist) = workspace.buffers(n, n);
-        match self.compute(x, diffs, dist, out) {
+        let (diffs, dist) = self.scratch(workspace);
+        let diff = |k: usize| {
+            let p = &self.shape.vertices()[k];
+            std::array::from_fn(|c| p[c] - x[c])
+        };
+        match self.compute(diff, false, diffs, dist, out) {
             Outcome::Boundary(_) => Ok(()),
             Outcome::Weights { sum, ratio } => {
                 let total = self.total(out, diffs, sum, ratio);
@@ -562,6 +678,19 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         }
     }
 
+    /// The coordinates at `x` (as [`evaluate`](Self::evaluate)) and their gradients; fails as
+    /// `evaluate` does, and with [`EvalError::OnBoundary`] on a triangle (or at a vertex: the
+    /// first triangle that has it), where the gradient jumps.
+    fn evaluate_with_gradients(
+        &self,
+        x: &Point<T, 3>,
+        workspace: &mut Workspace<T, 3>,
+        out: &mut [T],
+        gradients: &mut [T],
+    ) -> Result<(), EvalError> {
+        self.gradients(x, workspace, out, gradients)
+    }
+
     /// The weights `w_i` above, in the mesh's units; [`EvalError::OnBoundary`] on a triangle
     /// (or at a vertex: the first triangle that has it). Far away they underflow (they fall
     /// like the cube of the distance).
@@ -573,8 +702,12 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
     ) -> Result<T, EvalError> {
         let n = self.vertex_count();
         check_query(x, out, n)?;
-        let (diffs, dist) = workspace.buffers(n, n);
-        match self.compute(x, diffs, dist, out) {
+        let (diffs, dist) = self.scratch(workspace);
+        let diff = |k: usize| {
+            let p = &self.shape.vertices()[k];
+            std::array::from_fn(|c| p[c] - x[c])
+        };
+        match self.compute(diff, false, diffs, dist, out) {
             Outcome::Boundary(location) => Err(location
                 .boundary_error(|v| self.facet_of_vertex(v))
                 .unwrap_or(EvalError::Undefined)),

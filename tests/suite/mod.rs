@@ -10,6 +10,7 @@ mod boundary;
 mod boundary_reports;
 mod claims;
 mod classic;
+mod classic_gradients;
 mod classic_independent;
 mod deform;
 mod errors;
