@@ -78,8 +78,9 @@ fn weight_terms<V: Num>(
         r: V::zero(),
     };
     // From the nearer of P_{i-1}, P_{i+1} (the same cross product, as X - P_{i-1} and X - P_{i+1}
-    // differ by a multiple of e), so that it keeps its digits next to either.
-    let nearer = dq.r.lt(dp.r);
+    // differ by a multiple of e), so that it keeps its digits next to either. Nearer by the
+    // 1-norm: the block kernel keeps c_i, not r_i, in the offsets' `r`.
+    let nearer = (dq.x.abs() + dq.y.abs()).lt(dp.x.abs() + dp.y.abs());
     let near = Offset {
         x: V::select(nearer, dq.x, dp.x),
         y: V::select(nearer, dq.y, dp.y),
