@@ -218,9 +218,10 @@ pub trait BarycentricCoordinates<T: Real, const N: usize> {
     /// nothing once `workspace` has grown.
     ///
     /// Fails as [`evaluate`](Self::evaluate) does, and with [`EvalError::OnBoundary`] on a facet
-    /// or at a vertex (the coordinates are continuous there but their gradient jumps across the
-    /// boundary: which one-sided value to return is the caller's choice, e.g. by moving the
-    /// point off the facet). Constructions that do not provide gradients (the default of this
+    /// or at a vertex, where the values snap to the boundary's and the gradients are not
+    /// evaluated (they do not exist at a 2D vertex or, in 3D, on the lines through the cage's
+    /// edges; across a facet's interior the family's are continuous, so a point moved off the
+    /// facet by a small distance gives them to that distance). Constructions that do not provide gradients (the default of this
     /// method, for implementations outside the crate) fail with [`EvalError::NoGradients`].
     fn evaluate_with_gradients(
         &self,

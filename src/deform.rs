@@ -44,7 +44,7 @@ impl<T: Real> Binding<T> {
     /// [`jacobians`](Binding::jacobians) can give the deformation's Jacobian at every bound
     /// point. Fails with the first point's error of
     /// [`evaluate_with_gradients`](BarycentricCoordinates::evaluate_with_gradients) (e.g. a
-    /// point on the cage's boundary, where the gradient jumps).
+    /// point on the cage's boundary, where gradients are not evaluated).
     pub fn with_gradients<const N: usize, C>(
         coords: &C,
         points: &[Point<T, N>],

@@ -179,8 +179,8 @@ pub enum EvalError {
         pair: usize,
     },
     /// Homogeneous weights or gradients were asked for at a point on the boundary (a facet, or
-    /// a vertex: the facet named has it), where the weights are infinite and the gradients
-    /// jump (the normalized coordinates are still defined there).
+    /// a vertex: the facet named has it), where the weights are infinite and the gradients are
+    /// not evaluated (the normalized coordinates are still defined there).
     OnBoundary {
         /// The facet the point lies on.
         facet: usize,

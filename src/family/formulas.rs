@@ -116,7 +116,8 @@ pub(crate) fn smallest_product<T: Real, V: Num<Scalar = T>, const N: usize>(
 }
 
 /// The built-in part of `c` for a pair: 1, or `(r / c_ref)^alpha` with `r` the distance to its
-/// ridge's centre (exactly 1 where `r = c_ref`, also where both are 0). `None` for a user's function (the caller evaluates it).
+/// ridge's centre (1 where both are 0). `None` for a user's function (the caller evaluates
+/// it).
 #[inline(always)]
 pub(crate) fn builtin_c<T: Real, V: Num<Scalar = T>, const N: usize>(
     c: &PairC<T, N>,
@@ -125,9 +126,15 @@ pub(crate) fn builtin_c<T: Real, V: Num<Scalar = T>, const N: usize>(
 ) -> Option<V> {
     match c {
         PairC::Unit => Some(V::one()),
-        // (At the centre of every pair's ridge, c_ref = 0 and all the c are equal: 1.)
         PairC::Distance(power) => {
-            Some(power.apply(V::select(centre.eq(c_ref), V::one(), centre / c_ref)))
+            // 0 / 0 where the point is at this ridge's centre and c_ref = 0 (for alpha > 0 the
+            // largest distance, so the point is at every pair's ridge centre, where all the c
+            // are equal; for alpha < 0 the smallest, and the others' ratios are infinite): 1.
+            // (Not `centre == c_ref`: for a dual-number scalar, ridges at the same distance can
+            // differ in their derivatives.)
+            let zero = V::zero();
+            let at_centre = centre.eq(zero) & c_ref.eq(zero);
+            Some(power.apply(V::select(at_centre, V::one(), centre / c_ref)))
         }
         PairC::Custom(_) | PairC::CustomWithGradient(_) => None,
     }

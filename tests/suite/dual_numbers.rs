@@ -272,7 +272,6 @@ fn dual_gradients_match_far_from_the_shape_and_at_moderate_distances_3d() {
 /// at 1e-2 from a facet (against fourth-order central differences of the f64 coordinates,
 /// which agree with the crate's gradients to 1e-12); before that merge they agreed to 1e-15.
 #[test]
-#[ignore = "dual numbers with c = r^alpha in 3D: a defect of the value path for generic scalars since 435650d (reported)"]
 fn dual_gradients_match_in_3d_with_the_ridge_distance_weighting() {
     measure_3d(2.0, Some(1.0));
 }
