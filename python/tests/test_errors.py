@@ -187,9 +187,11 @@ def test_weights_that_overflow_far_away_are_an_error_never_nan():
         coords.weights(X)
     assert info.value.row == 1
     assert "row 1 of X: the homogeneous weights are not finite here" in str(info.value)
-    # The crate's coordinates report the same point as out of range.
-    with pytest.raises(gbc.EvaluationError, match="row 1 of X: the point is too far from the shape"):
-        coords.coordinates(X)
+    # The coordinates are defined there (the crate measures such a point in a unit of its
+    # distance): finite, with partition of unity.
+    lam = coords.coordinates(X)
+    assert np.isfinite(lam).all()
+    assert abs(lam[1].sum() - 1) <= 1e-13 * np.abs(lam[1]).sum()
 
 
 def test_points_beyond_float32_are_an_error_not_infinity():

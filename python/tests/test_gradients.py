@@ -136,6 +136,14 @@ def scale_of(G: np.ndarray) -> float:
     return max(1.0, float(np.abs(G.astype(np.float64)).max()))
 
 
+def slack(label: str) -> float:
+    """How many times the family's rounding bound a construction's gradients may miss by:
+    MeanValue3d's come from quadrature rules and closed forms whose rounding adds up over the
+    triangles (the crate's tests measure identities to 1.4e-13 in float64, about 600 eps; the
+    README's Gradients section)."""
+    return 1024.0 if label == "mean value 3d" else 1.0
+
+
 # -- the differentiated identities ---------------------------------------------------------
 
 def test_gradients_sum_to_zero(case):
@@ -149,12 +157,13 @@ def test_gradients_sum_to_zero(case):
 
 def test_gradients_reproduce_the_identity(case):
     """sum_v V[v] (grad lambda_v)^T = I: the derivative of linear precision."""
-    _, coords, V, F, X = case
+    label, coords, V, F, X = case
     G = gradients_or_skip(coords, X).astype(np.float64)
     Vc = np.asarray(V, dtype=coords.dtype).astype(np.float64)
     J = np.einsum("vj,kvl->kjl", Vc, G)
     N = V.shape[1]
-    assert np.abs(J - np.eye(N)).max() <= 4 * len(V) * EPS[coords.dtype.type] * scale_of(G)
+    bound = 4 * len(V) * EPS[coords.dtype.type] * scale_of(G) * slack(label)
+    assert np.abs(J - np.eye(N)).max() <= bound
 
 
 def test_gradients_agree_with_central_differences(case64):
@@ -181,7 +190,7 @@ def test_float32_gradients_agree_with_float64(case):
     twin = next(c for l, c, *_ in CASES if l == label and c.dtype == np.float64)
     G64 = twin.gradients(X32.astype(np.float64))
     assert G32.dtype == np.float32
-    assert np.abs(G32 - G64).max() <= 64 * EPS[np.float32] * scale_of(G64)
+    assert np.abs(G32 - G64).max() <= 64 * EPS[np.float32] * scale_of(G64) * slack(label)
 
 
 # -- the same values however they are asked for -------------------------------------------
@@ -270,11 +279,11 @@ def test_jacobians_equal_the_crate_bit_for_bit(jacobian_case):
 # -- Jacobians of the deformation ----------------------------------------------------------
 
 def test_jacobians_of_the_rest_pose_and_of_affine_motions(case):
-    _, coords, V, F, X = case
+    label, coords, V, F, X = case
     gradients_or_skip(coords, X[:1])
     binding = gbc.Binding(coords, X, gradients=True)
     N = V.shape[1]
-    tol = 4 * len(V) * EPS[coords.dtype.type] * scale_of(coords.gradients(X))
+    tol = 4 * len(V) * EPS[coords.dtype.type] * scale_of(coords.gradients(X)) * slack(label)
     rest = binding.jacobians(np.asarray(V, dtype=coords.dtype))
     assert rest.dtype == coords.dtype and rest.shape == (len(X), N, N)
     assert np.abs(rest - np.eye(N)).max() <= tol
