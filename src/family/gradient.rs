@@ -320,7 +320,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
 
 /// `out[v] = w_v / W` as the value path normalizes (the sums taken in units `far` times the
 /// shape's size); whether `W` and every value are finite (and `W > 0`).
-fn normalize_values<T: Real, const N: usize>(
+pub(super) fn normalize_values<T: Real, const N: usize>(
     acc: &[Dual<T, N>],
     total: Dual<T, N>,
     out: &mut [T],
@@ -343,7 +343,7 @@ fn normalize_values<T: Real, const N: usize>(
 
 /// `grad lambda_v = (grad w_v - lambda_v grad W) / W` (with `lambda_v = w_v / W`, in units
 /// `far` times the shape's size) into rows of `gradients`; whether every one is finite.
-fn normalize_gradients<T: Real, const N: usize>(
+pub(super) fn normalize_gradients<T: Real, const N: usize>(
     acc: &[Dual<T, N>],
     total: Dual<T, N>,
     gradients: &mut [T],

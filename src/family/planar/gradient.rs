@@ -5,6 +5,7 @@
 //! vertex: there the boundary's form of the generic path is needed, see
 //! `tolerance::gradient_near`), or out of the fast path's range is left to the generic path.
 
+use super::super::gradient::{normalize_gradients, normalize_values};
 use super::{Offsets, Planar};
 use crate::dual::Dual;
 use crate::kernel::{self, GradientKernel};
@@ -92,18 +93,8 @@ impl<T: Real> Planar<T> {
             return false;
         }
         let acc = &scratch[scratch.len() - self.px.len()..];
-        let inv = T::one() / total.v;
-        let mut ok = true;
-        for ((o, g), a) in out.iter_mut().zip(gradients.chunks_exact_mut(N)).zip(acc) {
-            let l = a.v * inv;
-            *o = l;
-            ok &= l.is_finite();
-            for (k, gk) in g.iter_mut().enumerate() {
-                *gk = (a.g[k] - l * total.g[k]) * inv;
-                ok &= gk.is_finite();
-            }
-        }
-        ok
+        normalize_values(acc, total, out, T::one())
+            & normalize_gradients(acc, total, gradients, T::one())
     }
 }
 
