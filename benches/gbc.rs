@@ -8,7 +8,7 @@
 //! Throughput is reported per point; divide by the vertex (2D) or pair (N-D) count for the
 //! per-point-per-vertex figures of the README.
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use gbc::batch::{evaluate_batch, par_evaluate_batch};
+use gbc::batch::{evaluate_batch, gradient_batch, par_evaluate_batch};
 use gbc::shapes::SplitMix64;
 use gbc::{
     shapes, BarycentricCoordinates, ControlShape, FloaterHormannKos, MeanValue2d, Point, Weighting,
@@ -250,8 +250,43 @@ fn bench_nd(c: &mut Criterion) {
     );
 }
 
+/// Values alone against values with gradients, one workload per group (so the ratio comes from
+/// one run): `evaluate_batch` and `gradient_batch` on the same points.
+fn run_gradients<const N: usize, C: BarycentricCoordinates<f64, N>>(
+    c: &mut Criterion,
+    id: &str,
+    coords: &C,
+    pts: &[Point<f64, N>],
+) {
+    let mut g = group(c, &format!("gradients/{id}"), pts.len());
+    let n = coords.vertex_count();
+    let mut out = vec![0.0; pts.len() * n];
+    let mut grads = vec![0.0; pts.len() * n * N];
+    g.bench_function("values", |b| {
+        b.iter(|| evaluate_batch(coords, pts, &mut out).unwrap())
+    });
+    g.bench_function("with_gradients", |b| {
+        b.iter(|| gradient_batch(coords, pts, &mut out, &mut grads).unwrap())
+    });
+    g.finish();
+}
+
+/// The gradients' fixed workloads: the 128-gon (c = 1, beta = 1), the 162-vertex icosphere,
+/// the 4D cross-polytope, with the values' points.
+fn bench_gradients(c: &mut Criterion) {
+    let ys = YanSchaefer::standard(ControlShape::polygon(polygon(128, false)).unwrap()).unwrap();
+    run_gradients(c, "regular128", &ys, &points::<2>(100_000));
+    let (v, f) = shapes::icosphere(2);
+    let ys = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
+    run_gradients(c, "icosphere162", &ys, &points::<3>(20_000));
+    let (v, f) = shapes::cross_polytope::<f64, 4>();
+    let ys = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
+    run_gradients(c, "cross4", &ys, &points::<4>(10_000));
+}
+
 criterion_group!(
     benches,
+    bench_gradients,
     bench_2d,
     bench_polyline,
     bench_3d,
