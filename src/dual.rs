@@ -35,10 +35,10 @@ impl<V: Num, const N: usize> Dual<V, N> {
         }
     }
 
-    /// `f(g[k])` for every `k`.
+    /// `f(g[k])` for every `k` (by index: see [`crate::lanes::Lanes::map`]).
     #[inline(always)]
     fn map_g(self, f: impl Fn(V) -> V) -> [V; N] {
-        self.g.map(f)
+        std::array::from_fn(|k| f(self.g[k]))
     }
 }
 

@@ -30,7 +30,7 @@ impl LaneMask {
     /// The mask with `set[i]` in lane `i`.
     #[inline(always)]
     pub(crate) fn new(set: [bool; LANES]) -> Self {
-        Self(set.map(|b| if b { u64::MAX } else { 0 }))
+        Self(std::array::from_fn(|i| if set[i] { u64::MAX } else { 0 }))
     }
 
     /// Whether lane `i` is set.
@@ -78,7 +78,7 @@ impl Not for LaneMask {
     type Output = Self;
     #[inline(always)]
     fn not(self) -> Self {
-        Self(self.0.map(|m| !m))
+        Self(std::array::from_fn(|i| !self.0[i]))
     }
 }
 
@@ -94,10 +94,12 @@ impl Mask for LaneMask {
 }
 
 impl<T: Real> Lanes<T> {
-    /// `f` applied to every lane.
+    /// `f` applied to every lane. (By index, not with `array::map`, whose `try_map` the
+    /// compiler does not always inline: a call out of a kernel runs without its instruction set
+    /// and costs a `vzeroupper` and a stall each time.)
     #[inline(always)]
     pub(crate) fn map(self, f: impl Fn(T) -> T) -> Self {
-        Self(self.0.map(f))
+        Self(std::array::from_fn(|i| f(self.0[i])))
     }
 
     /// `f` applied lane by lane to `self` and `other`.
@@ -207,7 +209,7 @@ impl<T: Real> Num for Lanes<T> {
     }
     #[inline(always)]
     fn is_finite(self) -> LaneMask {
-        LaneMask::new(self.0.map(<T as Num>::is_finite))
+        LaneMask::new(std::array::from_fn(|i| <T as Num>::is_finite(self.0[i])))
     }
     #[inline(always)]
     fn select(mask: LaneMask, a: Self, b: Self) -> Self {

@@ -62,12 +62,12 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
                 // (At the ridge's centre itself, grad log c is not defined: 0.)
                 let scale = V::select(r.v.eq(V::zero()), V::zero(), alpha / r.v);
                 let c = builtin_c(&self.c, r.v, c_ref).unwrap_or(V::one());
-                (c, r.g.map(|g| scale * g))
+                (c, std::array::from_fn(|k| scale * r.g[k]))
             }
             PairC::Custom(_) | PairC::CustomWithGradient(_) => {
                 let (c, grad) = custom(p.source);
                 let inv = V::one() / c;
-                (c, grad.map(|g| g * inv))
+                (c, std::array::from_fn(|k| grad[k] * inv))
             }
         }
     }
@@ -134,7 +134,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         }
         // Centre the log-gradients: the weights' gradients become omega (g - m).
         let inv = V::one() / total;
-        let mean = mean.map(|m| m * inv);
+        let mean: [V; N] = std::array::from_fn(|k| mean[k] * inv);
         for w in weights.iter_mut() {
             w.g = std::array::from_fn(|k| w.v * (w.g[k] - mean[k]));
         }
@@ -402,7 +402,9 @@ impl<T: Real, const N: usize> GradientKernel<T, N> for YanSchaefer<T, N> {
         let dmin =
             s.d.iter()
                 .fold(Lanes::splat(largest_finite::<T>()), |m, d| m.min(d.v));
-        let near = dmin.le(Lanes::splat(tolerance::gradient_near::<T>()));
+        // The lanes the one-point path gives the boundary's form (`gradients_near_point`);
+        // the others take the centred form there too, exactly as here.
+        let near = dmin.le(Lanes::splat(self.local_origins)) | self.needs_near_form(&s, T::one());
         let redo = redo | failed | self.far_lanes(x) | (snap | near).bits();
         let usable = !LaneMask::from_bits(redo) & total.v.gt(Lanes::zero()) & total.v.is_finite();
         let acc = &rest[self.geometry.pairs.len()..];

@@ -1,0 +1,73 @@
+//! Times values alone against values with gradients in a batch on the gradients' fixed
+//! workloads (a quick profiling aid; the reference numbers come from `cargo bench`, group
+//! `gradients/`).
+//!
+//! `cargo run --release --example profile_gradients -- [2|3|4] [repeats] [values|gradients|both]`
+use gbc::batch::{evaluate_batch, gradient_batch};
+use gbc::shapes::SplitMix64;
+use gbc::{shapes, BarycentricCoordinates, ControlShape, Point, YanSchaefer};
+use std::time::Instant;
+
+fn time<const N: usize>(coords: &YanSchaefer<f64, N>, count: usize, repeats: usize, what: &str) {
+    let pts: Vec<Point<f64, N>> = SplitMix64(2019).points(count, -1.2, 1.2);
+    let n = coords.vertex_count();
+    let mut out = vec![0.0; count * n];
+    let mut grads = vec![0.0; count * n * N];
+    let (mut values, mut with) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..repeats {
+        if what != "gradients" {
+            let start = Instant::now();
+            evaluate_batch(coords, &pts, &mut out).unwrap();
+            values = values.min(start.elapsed().as_nanos() as f64 / count as f64);
+        }
+        if what != "values" {
+            let start = Instant::now();
+            gradient_batch(coords, &pts, &mut out, &mut grads).unwrap();
+            with = with.min(start.elapsed().as_nanos() as f64 / count as f64);
+        }
+    }
+    println!(
+        "N = {N}, n = {n}: values {values:.1} ns per point, with gradients {with:.1} (x{:.2}); \
+         checksum {:.6}",
+        with / values,
+        grads.iter().step_by(7).sum::<f64>()
+    );
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let dim: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(2);
+    let repeats: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(5);
+    let what = args.next().unwrap_or_else(|| "both".into());
+    match dim {
+        2 => {
+            let shape = ControlShape::polygon(shapes::regular_polygon(128, 1.0)).unwrap();
+            time(
+                &YanSchaefer::standard(shape).unwrap(),
+                100_000,
+                repeats,
+                &what,
+            );
+        }
+        3 => {
+            let (v, f) = shapes::icosphere(2);
+            let shape = ControlShape::new(v, f).unwrap();
+            time(
+                &YanSchaefer::standard(shape).unwrap(),
+                20_000,
+                repeats,
+                &what,
+            );
+        }
+        _ => {
+            let (v, f) = shapes::cross_polytope::<f64, 4>();
+            let shape = ControlShape::new(v, f).unwrap();
+            time(
+                &YanSchaefer::standard(shape).unwrap(),
+                10_000,
+                repeats,
+                &what,
+            );
+        }
+    }
+}
