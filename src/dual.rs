@@ -188,6 +188,24 @@ impl<V: Num, const N: usize> Num for Dual<V, N> {
         Self::new(self.v.scale(s), self.map_g(|g| g.scale(s)))
     }
 
+    /// The value as `V` adds it; the gradient from the diagonal `db[k] / dx_k` alone (the
+    /// other derivatives are zero by the trait's contract).
+    #[inline(always)]
+    fn dot_separable<const M: usize>(a: &[Self::Scalar; M], b: &[Self; M]) -> Self {
+        let mut v = V::zero();
+        for (a, b) in a.iter().zip(b) {
+            v = v + b.v.scale(*a);
+        }
+        let g = std::array::from_fn(|k| {
+            if k < M {
+                b[k].g[k].scale(a[k])
+            } else {
+                V::zero()
+            }
+        });
+        Self::new(v, g)
+    }
+
     #[inline(always)]
     fn select(mask: Self::Mask, a: Self, b: Self) -> Self {
         Self::new(

@@ -93,6 +93,19 @@ pub(crate) trait Num:
         self * Self::splat(s)
     }
 
+    /// `sum_i a[i] b[i]`, added in index order (`s + b[i].scale(a[i])` from `s = 0`), for
+    /// `b[i]` that each depend on the `i`-th coordinate of the query point alone (the vertex
+    /// differences `X - P`): a dual number's gradient is then `a[k] db[k] / dx_k` for each `k`,
+    /// which it computes without the products with zeros.
+    #[inline(always)]
+    fn dot_separable<const M: usize>(a: &[Self::Scalar; M], b: &[Self; M]) -> Self {
+        let mut s = Self::zero();
+        for (a, b) in a.iter().zip(b) {
+            s = s + b.scale(*a);
+        }
+        s
+    }
+
     /// The constant 0.
     #[inline(always)]
     fn zero() -> Self {

@@ -17,14 +17,11 @@ use crate::num::Num;
 use crate::power::Power;
 use crate::{Point, Real};
 
-/// `sum a[i] * b[i]` in index order (the one order every path uses).
+/// `sum a[i] * b[i]` in index order (the one order every path uses), for `b` a vertex
+/// difference `X - P` (its `i`-th value depends on `x_i` alone: [`Num::dot_separable`]).
 #[inline(always)]
 pub(crate) fn dot<T: Real, V: Num<Scalar = T>, const N: usize>(a: &Point<T, N>, b: &[V; N]) -> V {
-    let mut s = V::zero();
-    for (a, b) in a.iter().zip(b) {
-        s = s + b.scale(*a);
-    }
-    s
+    V::dot_separable(&a.data.0[0], b)
 }
 
 /// The distance from `X` to the ridge's affine hull, from `D = X - P_origin`.
