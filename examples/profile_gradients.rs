@@ -2,7 +2,7 @@
 //! workloads (a quick profiling aid; the reference numbers come from `cargo bench`, group
 //! `gradients/`).
 //!
-//! `cargo run --release --example profile_gradients -- [2|3|4] [repeats] [values|gradients|both]`
+//! `cargo run --release --example profile_gradients -- [2|3|4] [repeats] [values|gradients|both] [2D vertices]`
 use gbc::batch::{evaluate_batch, gradient_batch};
 use gbc::shapes::SplitMix64;
 use gbc::{shapes, BarycentricCoordinates, ControlShape, Point, YanSchaefer};
@@ -39,9 +39,10 @@ fn main() {
     let dim: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(2);
     let repeats: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(5);
     let what = args.next().unwrap_or_else(|| "both".into());
+    let polygon: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(128);
     match dim {
         2 => {
-            let shape = ControlShape::polygon(shapes::regular_polygon(128, 1.0)).unwrap();
+            let shape = ControlShape::polygon(shapes::regular_polygon(polygon, 1.0)).unwrap();
             time(
                 &YanSchaefer::standard(shape).unwrap(),
                 100_000,

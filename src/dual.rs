@@ -206,6 +206,46 @@ impl<V: Num, const N: usize> Num for Dual<V, N> {
         Self::new(v, g)
     }
 
+    /// The value as `V` computes it; the gradient from the diagonal terms alone (by the
+    /// trait's contract the others are zero).
+    #[inline(always)]
+    fn products_separable<const M: usize>(a: &[Self; M], b: &[Self; M]) -> Self {
+        let mut v = a[0].v * b[0].v;
+        for i in 1..M {
+            v = v + a[i].v * b[i].v;
+        }
+        let g = std::array::from_fn(|k| {
+            if k < M {
+                a[k].g[k] * b[k].v + a[k].v * b[k].g[k]
+            } else {
+                V::zero()
+            }
+        });
+        Self::new(v, g)
+    }
+
+    /// The value as `V` computes it; the gradient from `da / dx_I` and `db / dx_J` alone (by
+    /// the trait's contract the others are zero).
+    #[inline(always)]
+    fn sub_scaled_separable<const I: usize, const J: usize>(
+        a: Self,
+        ca: Self::Scalar,
+        b: Self,
+        cb: Self::Scalar,
+    ) -> Self {
+        let v = a.v.scale(ca) - b.v.scale(cb);
+        let g = std::array::from_fn(|k| {
+            if k == I {
+                a.g[I].scale(ca)
+            } else if k == J {
+                -b.g[J].scale(cb)
+            } else {
+                V::zero()
+            }
+        });
+        Self::new(v, g)
+    }
+
     #[inline(always)]
     fn select(mask: Self::Mask, a: Self, b: Self) -> Self {
         Self::new(

@@ -106,6 +106,31 @@ pub(crate) trait Num:
         s
     }
 
+    /// `sum_i a[i] b[i]` (`a[0] b[0] + a[1] b[1] + ...`, in index order) for `a[i]` and `b[i]`
+    /// that depend on the `i`-th coordinate of the query point alone (vertex differences in
+    /// 2D): a dual number's gradient then has the diagonal terms only.
+    #[inline(always)]
+    fn products_separable<const M: usize>(a: &[Self; M], b: &[Self; M]) -> Self {
+        let mut s = a[0] * b[0];
+        for i in 1..M {
+            s = s + a[i] * b[i];
+        }
+        s
+    }
+
+    /// `a ca - b cb` for constants `ca`, `cb`, where `a` depends on the `I`-th coordinate of the
+    /// query point alone and `b` on the `J`-th (`I != J`; 2D cross products of vertex
+    /// differences with constant vectors): a dual number skips the products with zeros.
+    #[inline(always)]
+    fn sub_scaled_separable<const I: usize, const J: usize>(
+        a: Self,
+        ca: Self::Scalar,
+        b: Self,
+        cb: Self::Scalar,
+    ) -> Self {
+        a.scale(ca) - b.scale(cb)
+    }
+
     /// The constant 0.
     #[inline(always)]
     fn zero() -> Self {

@@ -35,7 +35,7 @@ pub(crate) fn offset<T: Real, V: Num<Scalar = T>>(xs: V, ys: V, px: T, py: T) ->
     Offset {
         x,
         y,
-        r: (x * x + y * y).sqrt(),
+        r: V::products_separable(&[x, y], &[x, y]).sqrt(),
     }
 }
 
@@ -72,8 +72,8 @@ pub(crate) fn segment<T: Real, V: Num<Scalar = T>>(
     len: T,
 ) -> SegmentTerms<V> {
     let two = V::splat(T::one() + T::one());
-    let a2 = s.y.scale(ex) - s.x.scale(ey);
-    let dot = s.x * t.x + s.y * t.y;
+    let a2 = V::sub_scaled_separable::<1, 0>(s.y, ex, s.x, ey);
+    let dot = V::products_separable(&[s.x, s.y], &[t.x, t.y]);
     let p = s.r * t.r + dot.abs();
     let sum = s.r + t.r + V::splat(len);
     // num = sum and den = 2 p where D >= 0, num = sum p and den = 2 A2^2 where not (the
@@ -195,7 +195,7 @@ pub(crate) fn corner<T: Real, V: Num<Scalar = T>>(
     CornerTerms {
         to_a: w.scale(c.coef_a) * a2_f2,
         to_b: w.scale(c.coef_b) * a2_f1,
-        to_r: w * (da.x.scale(c.gy) - da.y.scale(c.gx)),
+        to_r: w * V::sub_scaled_separable::<0, 1>(da.x, c.gy, da.y, c.gx),
         to_w: w.scale(c.vw),
     }
 }
