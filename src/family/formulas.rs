@@ -88,13 +88,22 @@ pub(crate) fn centre_reference<T: Real, V: Num<Scalar = T>, const N: usize>(
     centre: impl Fn(usize) -> V,
     largest: T,
 ) -> V {
+    // (Loops, not `fold`: a `fold` over the pairs is not always inlined into the kernels.)
     match c.distance_power() {
         Some(power) if power.value() > T::zero() => {
-            pairs.iter().fold(V::zero(), |m, p| m.max(centre(p.ridge)))
+            let mut m = V::zero();
+            for p in pairs {
+                m = m.max(centre(p.ridge));
+            }
+            m
         }
-        Some(_) => pairs
-            .iter()
-            .fold(V::splat(largest), |m, p| m.min(centre(p.ridge))),
+        Some(_) => {
+            let mut m = V::splat(largest);
+            for p in pairs {
+                m = m.min(centre(p.ridge));
+            }
+            m
+        }
         None => V::one(),
     }
 }
@@ -107,9 +116,11 @@ pub(crate) fn smallest_product<T: Real, V: Num<Scalar = T>, const N: usize>(
     d: impl Fn(usize) -> V,
     largest: T,
 ) -> V {
-    pairs.iter().fold(V::splat(largest), |m, p| {
-        m.min(d(p.facets[0]) * d(p.facets[1]))
-    })
+    let mut m = V::splat(largest);
+    for p in pairs {
+        m = m.min(d(p.facets[0]) * d(p.facets[1]));
+    }
+    m
 }
 
 /// The built-in part of `c` for a pair: 1, or `(r / c_ref)^alpha` with `r` the distance to its

@@ -14,7 +14,7 @@
 //! large.) The values are those of the value path, bit for bit.
 
 use super::build::Pair;
-use super::formulas::{builtin_c, pair_weight};
+use super::formulas::{builtin_c, centre_reference, pair_weight, smallest_product};
 use super::passes::PointData;
 use super::weighting::PairC;
 use super::YanSchaefer;
@@ -106,7 +106,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         scaling: Scaling<V>,
         mut custom: impl FnMut(usize) -> (V, [V; N]),
     ) -> V {
-        let (c_ref, qmin) = self.rescaling(s);
+        let (c_ref, qmin) = self.rescaling_of_values(s);
         // The weights and their log-gradients; W and the omega Vol-weighted sum of the
         // log-gradients, pair by pair as the sweep adds W.
         let beta = V::splat(self.beta);
@@ -114,9 +114,9 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         let mut mean = [V::zero(); N];
         for (p, w) in self.geometry.pairs.iter().zip(weights.iter_mut()) {
             let (d1, d2) = (s.d[p.facets[0]], s.d[p.facets[1]]);
-            let (c, log_c) = self.log_c_gradient(p, s, c_ref.v, &mut custom);
+            let (c, log_c) = self.log_c_gradient(p, s, c_ref, &mut custom);
             let omega = match scaling {
-                Scaling::Rescaled => pair_weight(c, self.fall_off, qmin.v, d1.v, d2.v),
+                Scaling::Rescaled => pair_weight(c, self.fall_off, qmin, d1.v, d2.v),
                 Scaling::Log(lmax) => {
                     let l = c.ln() - beta * (d1.v.ln() + d2.v.ln());
                     (l - lmax).exp()
@@ -141,6 +141,17 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         total
     }
 
+    /// [`Self::rescaling`] from the values of the per-point quantities (the weights' rescaling
+    /// needs no derivatives: the normalization cancels it).
+    #[inline(always)]
+    fn rescaling_of_values<V: Num<Scalar = T>>(&self, s: &PointData<'_, Dual<V, N>, N>) -> (V, V) {
+        let pairs = &self.geometry.pairs;
+        let largest = largest_finite::<T>();
+        let c_ref = centre_reference(&self.c, pairs, |r| s.centre[r].v, largest);
+        let qmin = smallest_product(pairs, |f| s.d[f].v, largest);
+        (c_ref, qmin)
+    }
+
     /// The points that need the boundary's form of the gradients: at least
     /// [`tolerance::GRADIENT_NEAR_FACETS`] facets with `d` below [`tolerance::gradient_near`].
     #[inline(always)]
@@ -160,10 +171,10 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
     /// The largest log-weight `log c - beta (log d1 + log d2)` over the pairs (the log-domain
     /// fallback's reference), from the values in `s`.
     fn largest_log_weight(&self, s: &PointData<'_, Dual<T, N>, N>, x: &Point<T, N>) -> T {
-        let (c_ref, _) = self.rescaling(s);
+        let (c_ref, _) = self.rescaling_of_values(s);
         let mut lmax = -largest_finite::<T>();
         for p in &self.geometry.pairs {
-            let c = match builtin_c(&self.c, s.centre[p.ridge].v, c_ref.v) {
+            let c = match builtin_c(&self.c, s.centre[p.ridge].v, c_ref) {
                 Some(c) => c,
                 None => self
                     .c
