@@ -259,6 +259,9 @@ fn run_gradients<const N: usize, C: BarycentricCoordinates<f64, N>>(
     pts: &[Point<f64, N>],
 ) {
     let mut g = group(c, &format!("gradients/{id}"), pts.len());
+    // (Longer than the other groups: a with_gradients iteration of the icosphere takes
+    // 0.2 s.)
+    g.measurement_time(Duration::from_secs(5));
     let n = coords.vertex_count();
     let mut out = vec![0.0; pts.len() * n];
     let mut grads = vec![0.0; pts.len() * n * N];
