@@ -2,7 +2,7 @@
 //! workloads (a quick profiling aid; the reference numbers come from `cargo bench`, group
 //! `gradients/`).
 //!
-//! `cargo run --release --example profile_gradients -- [2|3|4] [repeats] [values|gradients|both] [2D vertices]`
+//! `cargo run --release --example profile_gradients -- [2|3|4] [repeats] [values|gradients|both] [2D vertices] [points]`
 use gbc::batch::{evaluate_batch, gradient_batch};
 use gbc::shapes::SplitMix64;
 use gbc::{shapes, BarycentricCoordinates, ControlShape, Point, YanSchaefer};
@@ -40,12 +40,13 @@ fn main() {
     let repeats: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(5);
     let what = args.next().unwrap_or_else(|| "both".into());
     let polygon: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(128);
+    let count: Option<usize> = args.next().and_then(|a| a.parse().ok());
     match dim {
         2 => {
             let shape = ControlShape::polygon(shapes::regular_polygon(polygon, 1.0)).unwrap();
             time(
                 &YanSchaefer::standard(shape).unwrap(),
-                100_000,
+                count.unwrap_or(100_000),
                 repeats,
                 &what,
             );
@@ -55,7 +56,7 @@ fn main() {
             let shape = ControlShape::new(v, f).unwrap();
             time(
                 &YanSchaefer::standard(shape).unwrap(),
-                20_000,
+                count.unwrap_or(20_000),
                 repeats,
                 &what,
             );
@@ -65,7 +66,7 @@ fn main() {
             let shape = ControlShape::new(v, f).unwrap();
             time(
                 &YanSchaefer::standard(shape).unwrap(),
-                10_000,
+                count.unwrap_or(10_000),
                 repeats,
                 &what,
             );
