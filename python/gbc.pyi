@@ -54,8 +54,8 @@ class BarycentricCoordinates:
     def gradients(self, X: ArrayLike, *, threads: Optional[int] = None) -> NDArray[np.floating]:
         """The gradients of the coordinates at each row of ``X`` as a new (k, n, N) array:
         ``G[i, v, j]`` is ``d lambda_v / d x_j`` at ``X[i]``; ``G.sum(axis=1) == 0`` and
-        ``V.T @ G[i] == I``. On a facet or at a vertex the gradient jumps: an
-        ``EvaluationError`` naming the row and the facet. A construction without gradients
+        ``V.T @ G[i] == I``. On a facet or at a vertex (where the values snap to the
+        boundary's): an ``EvaluationError`` naming the row and the facet. A construction without gradients
         raises ``EvaluationError`` naming it (``row`` is None). Same conversions, threads and
         other errors as ``coordinates``."""
     def coordinates_and_gradients(

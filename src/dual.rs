@@ -158,6 +158,34 @@ impl<V: Num, const N: usize> Num for Dual<V, N> {
     }
 
     #[inline(always)]
+    fn hypot(self, o: Self) -> Self {
+        // d h = (a da + b db) / h, as (a / h) da + (b / h) db (no squares); 0 at h = 0.
+        let h = self.v.hypot(o.v);
+        let zero = h.eq(V::zero());
+        let (a, b) = (
+            V::select(zero, V::zero(), self.v / h),
+            V::select(zero, V::zero(), o.v / h),
+        );
+        let mut g = self.g;
+        for (k, gk) in g.iter_mut().enumerate() {
+            *gk = a * self.g[k] + b * o.g[k];
+        }
+        Self::new(h, g)
+    }
+
+    #[inline(always)]
+    fn ln_1p(self) -> Self {
+        let inv = V::one() / (V::one() + self.v);
+        Self::new(self.v.ln_1p(), self.map_g(|g| g * inv))
+    }
+
+    #[inline(always)]
+    fn exp_m1(self) -> Self {
+        let e = self.v.exp();
+        Self::new(self.v.exp_m1(), self.map_g(|g| e * g))
+    }
+
+    #[inline(always)]
     fn gt(self, o: Self) -> Self::Mask {
         self.v.gt(o.v)
     }
@@ -224,5 +252,33 @@ mod tests {
         // min and max pick a whole number by value.
         let m = dx.min(dy);
         assert_eq!((m.v, m.g), (y, [0.0, 1.0]));
+    }
+
+    /// `hypot`, `ln_1p` and `exp_m1` against their derivatives by hand, and `hypot` where the
+    /// squares would overflow or underflow.
+    #[test]
+    fn hypot_ln_1p_and_exp_m1_follow_the_chain_rule() {
+        let (x, y) = (0.7f64, -1.3f64);
+        let dx = Dual::<f64, 2>::variable(x, 0);
+        let dy = Dual::<f64, 2>::variable(y, 1);
+        let h = dx.hypot(dy);
+        let r = x.hypot(y);
+        assert_eq!(h.v, r);
+        assert!((h.g[0] - x / r).abs() < 1e-16 && (h.g[1] - y / r).abs() < 1e-16);
+        let l = (dx * dy).ln_1p();
+        assert_eq!(l.v, (x * y).ln_1p());
+        assert!((l.g[0] - y / (1.0 + x * y)).abs() < 1e-15);
+        assert!((l.g[1] - x / (1.0 + x * y)).abs() < 1e-15);
+        let e = (dx * dy).exp_m1();
+        assert_eq!(e.v, (x * y).exp_m1());
+        assert!((e.g[0] - y * (x * y).exp()).abs() < 1e-15);
+        for s in [1e-200, 1e200] {
+            let big =
+                Dual::<f64, 2>::new(3.0 * s, [1.0, 0.0]).hypot(Dual::new(4.0 * s, [0.0, 1.0]));
+            assert!((big.v / (5.0 * s) - 1.0).abs() < 1e-15);
+            assert!((big.g[0] - 0.6).abs() < 1e-15 && (big.g[1] - 0.8).abs() < 1e-15);
+        }
+        let zero = (dx - dx).hypot(dy - dy);
+        assert_eq!((zero.v, zero.g), (0.0, [0.0, 0.0]));
     }
 }

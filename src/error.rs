@@ -220,7 +220,7 @@ impl fmt::Display for EvalError {
             OnBoundary { facet } => write!(
                 f,
                 "the point lies on facet {facet}, where the homogeneous weights are infinite and \
-                 the gradients jump"
+                 the gradients are not evaluated"
             ),
             MissingWeightGradient => write!(
                 f,

@@ -186,6 +186,18 @@ impl<T: Real> Num for Lanes<T> {
         self.map(<T as Num>::exp)
     }
     #[inline(always)]
+    fn hypot(self, other: Self) -> Self {
+        self.zip(other, <T as Num>::hypot)
+    }
+    #[inline(always)]
+    fn ln_1p(self) -> Self {
+        self.map(<T as Num>::ln_1p)
+    }
+    #[inline(always)]
+    fn exp_m1(self) -> Self {
+        self.map(<T as Num>::exp_m1)
+    }
+    #[inline(always)]
     fn gt(self, other: Self) -> LaneMask {
         self.compare(other, |a, b| a > b)
     }

@@ -69,6 +69,12 @@ pub(crate) trait Num:
     fn ln(self) -> Self;
     /// The exponential.
     fn exp(self) -> Self;
+    /// `sqrt(self^2 + other^2)`, without overflow or underflow in the squares.
+    fn hypot(self, other: Self) -> Self;
+    /// `ln(1 + self)`, accurate for small `self`.
+    fn ln_1p(self) -> Self;
+    /// `exp(self) - 1`, accurate for small `self`.
+    fn exp_m1(self) -> Self;
 
     /// `self > other`.
     fn gt(self, other: Self) -> Self::Mask;
@@ -144,6 +150,18 @@ impl<T: Real> Num for T {
     #[inline(always)]
     fn exp(self) -> Self {
         nalgebra::ComplexField::exp(self)
+    }
+    #[inline(always)]
+    fn hypot(self, other: Self) -> Self {
+        nalgebra::ComplexField::hypot(self, other)
+    }
+    #[inline(always)]
+    fn ln_1p(self) -> Self {
+        nalgebra::ComplexField::ln_1p(self)
+    }
+    #[inline(always)]
+    fn exp_m1(self) -> Self {
+        nalgebra::ComplexField::exp_m1(self)
     }
     #[inline(always)]
     fn gt(self, other: Self) -> bool {

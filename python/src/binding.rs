@@ -180,8 +180,8 @@ fn jacobians<'py, T: Scalar, const N: usize>(
 /// (`sum_v V_new[v] grad lambda_v(X[i])^T`), e.g. to carry normals with its inverse transpose.
 ///
 /// Raises `EvaluationError` naming the first row of `X` that cannot be evaluated (with
-/// `gradients=True`, also a point on the cage's boundary, where the gradients jump, naming the
-/// facet).
+/// `gradients=True`, also a point on the cage's boundary, where the gradients are not
+/// evaluated, naming the facet).
 #[pyclass(frozen, module = "gbc", name = "Binding")]
 pub(crate) struct Binding {
     inner: Typed<BindingKind>,

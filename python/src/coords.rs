@@ -481,9 +481,11 @@ impl Coordinates {
     /// `X[i]`. At every point the gradients sum to zero over the vertices
     /// (`G.sum(axis=1) == 0`) and `V.T @ G[i] == I` (the derivative of linear precision).
     ///
-    /// On a facet or at a vertex the coordinates are continuous but their gradient jumps, so
-    /// there it raises `EvaluationError` naming the row and the facet (move the point off the
-    /// boundary to the side whose one-sided gradient you want). Same conversions, threads and
+    /// On a facet or at a vertex (where the values snap to the boundary's) it raises
+    /// `EvaluationError` naming the row and the facet; across a facet's interior the gradient
+    /// is continuous, so a point moved off the facet by a small distance gives its value there
+    /// (at a vertex, and in 3D across the lines through mesh edges, the coordinates are not
+    /// differentiable). Same conversions, threads and
     /// other errors as `coordinates`; a construction that does not provide gradients raises
     /// `EvaluationError` naming the construction (its `row` is None).
     #[allow(non_snake_case)]

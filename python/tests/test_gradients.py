@@ -2,10 +2,11 @@
 (the gradients sum to zero, `sum_v V[v] grad lambda_v^T = I`), agreement with central
 differences and with the Rust crate bit for bit, batches equal to single points for any thread
 count, dtypes, layouts and shapes, and every error path (the boundary names the row and the
-facet; a construction without gradients names itself).
+facet).
 
-Constructions whose Rust side does not provide gradients yet raise the package's typed error;
-the property tests skip them (saying so) and the reference tests check that error instead."""
+Every construction provides gradients; should one not, the package raises its typed error
+naming the construction, which the property tests check and skip on (saying so) and the
+reference tests compare instead."""
 
 import threading
 import time
@@ -368,7 +369,7 @@ def test_on_the_boundary_the_error_names_the_row_and_the_facet(threads):
     coords = gbc.YanSchaefer(SQUARE)
     X = np.array([[0.5, 0.5], [0.25, 0.25], [1.0, 0.5], [0.0, 0.5]])
     message = ("row 2 of X: the point lies on facet 1, where the homogeneous weights are infinite "
-               "and the gradients jump")
+               "and the gradients are not evaluated")
     for method in (coords.gradients, coords.coordinates_and_gradients,
                    lambda X, threads: gbc.Binding(coords, X, gradients=True, threads=threads)):
         with pytest.raises(gbc.EvaluationError) as info:
@@ -414,20 +415,14 @@ def test_a_batch_names_the_first_bad_row_among_many():
     lambda: gbc.DiscreteHarmonic(SQUARE),
     lambda: gbc.MeanValue3d(*shapes.cross_polytope(3)),
 ])
-def test_a_construction_without_gradients_names_itself(make):
+def test_every_classic_construction_provides_gradients(make):
     coords = make()
     X = np.full((3, coords.dim), 0.1)
-    try:
-        coords.gradients(X)
-    except gbc.EvaluationError as e:
-        assert e.row is None
-        assert str(e) == f"{type(coords).__name__}: this construction does not provide gradients"
-        with pytest.raises(gbc.EvaluationError, match=f"^{type(coords).__name__}: "):
-            coords.coordinates_and_gradients(X, threads=1)
-        with pytest.raises(gbc.EvaluationError, match=f"^{type(coords).__name__}: "):
-            gbc.Binding(coords, X, gradients=True)
-        return
-    pytest.skip(f"{type(coords).__name__} provides gradients")
+    G = coords.gradients(X)
+    assert G.shape == (3, coords.vertex_count, coords.dim) and np.isfinite(G).all()
+    lam, G2 = coords.coordinates_and_gradients(X, threads=1)
+    assert same_bits(G, G2) and same_bits(lam, coords.coordinates(X))
+    assert np.abs(G.sum(axis=1)).max() <= 1e-13 * scale_of(G)
 
 
 @pytest.mark.parametrize(

@@ -15,6 +15,8 @@ use crate::shape::power_of_two_scale;
 use crate::tolerance;
 use crate::{cast, Point, Real};
 
+mod gradient;
+
 /// The Floater–Hormann–Kós family of coordinates for a **strictly convex** polygon, with
 /// `c_i = r_i^alpha` (`r_i = |P_i - X|`):
 ///
@@ -52,40 +54,43 @@ pub struct FloaterHormannKos<T: Real> {
     side: T,
 }
 
-/// The largest power of two not above `x` (positive and finite), found without rounding.
-fn power_of_two_below<T: Real>(x: T) -> T {
+/// The largest power of two not above `x` (positive and finite), found without rounding
+/// (from the value of a dual number).
+fn power_of_two_below<T: Real, V: Num<Scalar = T, Mask = bool>>(x: V) -> T {
     let two = cast::<T>(2.0);
     let big = cast::<T>(1152921504606846976.0); // 2^60
     let mut s = T::one();
-    while x >= s * big {
+    while x.ge(V::splat(s * big)) {
         s *= big;
     }
-    while x < s / big {
+    while x.lt(V::splat(s / big)) {
         s /= big;
     }
-    while x >= s * two {
+    while x.ge(V::splat(s * two)) {
         s *= two;
     }
-    while x < s {
+    while x.lt(V::splat(s)) {
         s /= two;
     }
     s
 }
 
 /// What [`robust_weights`] found.
-enum Robust<T> {
-    /// The weights times a common factor (in `out`): their sum and the factor.
-    Weights(T, T),
-    /// The point is on an edge (within rounding): its coordinates are in `out`.
-    OnEdge(Location),
+enum Robust<V, T> {
+    /// The weights times a common factor (in `out`): their sum and the factor (as two
+    /// factors, whose product may overflow).
+    Weights(V, [T; 2]),
+    /// The point is on edge `(k, k + 1)` (within rounding).
+    OnEdge(usize, usize),
 }
 
 /// The weights at the scaled point `(xs, ys)` in a form without cancellation, overflow or
 /// underflow at any distance (for the points the first pass flags: far away, next to a
-/// vertex, near an edge's line), from the doubled areas `a` of the first pass, into `out`,
-/// as `w_k * factor` for a common `factor > 0`; returns their sum (far away, the sum from
-/// linear precision, without cancellation) and `factor`. [`EvalError::Undefined`] where an
-/// area is zero (on the line through an edge, off the boundary).
+/// vertex, near an edge's line), from the doubled areas `a` of the first pass (or of
+/// [`FloaterHormannKos::locate`]), into `out`, as `w_k f_0 f_1` for common factors `f_i > 0`;
+/// returns their sum (far away, the sum from linear precision, without cancellation) and
+/// `[f_0, f_1]`. [`EvalError::Undefined`] where an area is zero (on the line through an edge, off
+/// the boundary). For one point (`V = T`) or one point with its gradient (`V` a dual number).
 ///
 /// With `D_k = P_k - X`, `r_k = |D_k|` and `e_k = P_{k+1} - P_k`, the identity
 /// `A_k D_{k-1} - B_k D_k + A_{k-1} D_{k+1} = 0` turns Eq. 3 into
@@ -98,40 +103,42 @@ enum Robust<T> {
 /// (and `t-_k` alike), `rho^alpha - 1` from `exp_m1` and `ln_1p` of `(r_{k+1} - r_k) / r_k`.
 /// Every division by a small area or distance is by `A_k / mu_A` or `r_k / mu_r`, with
 /// `mu_A`, `mu_r` powers of two at the smallest of them.
-fn robust_weights<T: Real>(
+fn robust_weights<T: Real, V: Num<Scalar = T, Mask = bool>>(
     coords: &FloaterHormannKos<T>,
-    (xs, ys): (T, T),
-    a: &mut [T],
-    offsets: &[[T; 3]],
-    out: &mut [T],
-) -> Result<Robust<T>, EvalError> {
+    (xs, ys): (V, V),
+    a: &mut [V],
+    out: &mut [V],
+) -> Result<Robust<V, T>, EvalError> {
     let g = &coords.geometry;
     let n = g.len();
-    let mut min_a = tolerance::largest_finite::<T>();
-    let (mut min_r, mut max_r) = (min_a, T::zero());
+    let zero = V::zero();
+    let mut min_a = V::splat(tolerance::largest_finite::<T>());
+    let (mut min_r, mut max_r) = (min_a, zero);
+    let at_vertex = |v: &VertexData<T>| (V::splat(v.px) - xs, V::splat(v.py) - ys);
     for (k, v) in g.iter().enumerate() {
         // The area from the nearer end of the edge where the first pass's (from P_k) is zero:
         // next to P_{k+1}, X - P_k may have rounded X onto P_{k+1}.
         let j = (k + 1) % n;
-        if a[k] == T::zero() {
+        if a[k].eq(zero) {
             let w = &g[j];
-            a[k] = v.ex * (ys - w.py) - v.ey * (xs - w.px);
+            a[k] = doubled_area(v, (xs - V::splat(w.px), ys - V::splat(w.py)));
         }
-        if a[k] == T::zero() {
+        if a[k].eq(zero) {
             // On the edge's line within rounding: on the edge itself (closer than `locate`
             // looks), or at a pole.
-            let (di, dj) = (at(offsets, k), at(offsets, j));
-            if dot(di, dj) < T::zero() {
-                return Ok(Robust::OnEdge(edge_coordinates(out, (k, j), (di, dj))));
+            let ((ix, iy), (jx, jy)) = (at_vertex(v), at_vertex(&g[j]));
+            if (ix * jx + iy * jy).lt(zero) {
+                return Ok(Robust::OnEdge(k, j));
             }
             return Err(EvalError::Undefined);
         }
         min_a = min_a.min(a[k].abs());
-        let r = (v.px - xs).hypot(v.py - ys);
+        let (dx, dy) = at_vertex(v);
+        let r = dx.hypot(dy);
         min_r = min_r.min(r);
         max_r = max_r.max(r);
     }
-    if min_r == T::zero() || !max_r.is_finite() {
+    if min_r.eq(zero) || !max_r.is_finite() {
         return Err(EvalError::Undefined);
     }
     let mu_a = power_of_two_below(min_a);
@@ -139,19 +146,19 @@ fn robust_weights<T: Real>(
     let nu = power_of_two_below(max_r);
     // Per vertex k: D_k, r_k, the unit vector u_k = D_k / r_k.
     let vertex = |k: usize| {
-        let v = &g[k];
-        let (dx, dy) = (v.px - xs, v.py - ys);
+        let (dx, dy) = at_vertex(&g[k]);
         let r = dx.hypot(dy);
         (dx, dy, r, dx / r, dy / r)
     };
-    let q = |k: usize| mu_a / a[k];
+    let q = |k: usize| V::splat(mu_a) / a[k];
     let edge = |k: usize| (g[k].ex, g[k].ey);
-    let dot2 = |(x, y): (T, T), (u, v): (T, T)| x * u + y * v;
+    let dot2 = |(x, y): (V, V), (u, v): (T, T)| x.scale(u) + y.scale(v);
+    // (Two factors, whose product may overflow.)
     let factor = match coords.power {
-        Power::Zero => mu_a * mu_r,
-        Power::One => mu_r,
-        Power::Two => mu_a / nu,
-        _ => mu_a * mu_r.powf(T::one() - coords.alpha),
+        Power::Zero => [mu_a, mu_r],
+        Power::One => [mu_r, nu],
+        Power::Two => [mu_a, T::one() / nu],
+        _ => [mu_a, mu_r.powf(T::one() - coords.alpha)],
     };
     // tan(theta_k / 2) of edge k, theta_k the signed angle from D_k to D_{k+1}.
     let half_tangent = |k: usize| {
@@ -159,10 +166,10 @@ fn robust_weights<T: Real>(
         let (_, _, r1, ux1, uy1) = vertex((k + 1) % n);
         let cos = ux0 * ux1 + uy0 * uy1;
         let sin = a[k] / r0 / r1;
-        if cos >= T::zero() {
-            sin / (T::one() + cos)
+        if cos.ge(zero) {
+            sin / (V::one() + cos)
         } else {
-            (T::one() - cos) / sin
+            (V::one() - cos) / sin
         }
     };
     for (k, o) in out.iter_mut().enumerate().take(n) {
@@ -172,14 +179,16 @@ fn robust_weights<T: Real>(
         *o = match coords.power {
             Power::Zero => {
                 let m = dot2((ux, uy), edge(p)) * q(p) - dot2((ux, uy), edge(k)) * q(k);
-                (mu_r / r) * m
+                (V::splat(mu_r) / r) * m
             }
-            Power::One => (mu_r / r) * (half_tangent(p) + half_tangent(k)),
+            // (The tangents fall like 1 / r far away: times nu, their sum's digits stay
+            // normal to far beyond the square root of the largest number.)
+            Power::One => (V::splat(mu_r) / r) * (half_tangent(p) + half_tangent(k)).scale(nu),
             Power::Two => {
                 let (_, _, r1, ux1, uy1) = vertex(nx);
                 let (_, _, r0, ux0, uy0) = vertex(p);
-                let plus = (r1 / nu) * dot2((ux1, uy1), edge(k)) * q(k);
-                let minus = (r0 / nu) * dot2((ux0, uy0), edge(p)) * q(p);
+                let plus = (r1 / V::splat(nu)) * dot2((ux1, uy1), edge(k)) * q(k);
+                let minus = (r0 / V::splat(nu)) * dot2((ux0, uy0), edge(p)) * q(p);
                 plus - minus
             }
             _ => {
@@ -188,29 +197,32 @@ fn robust_weights<T: Real>(
                 // them (e = D_j - D_k up to sign, given as `toward`).
                 let grow = |j: usize, toward: (T, T)| {
                     let (djx, djy, rj, _, _) = vertex(j);
-                    let diff = dot2(toward, (dx + djx, dy + djy)) / (r + rj);
-                    r * (alpha * (diff / r).ln_1p()).exp_m1()
+                    let diff = dot2((dx + djx, dy + djy), toward) / (r + rj);
+                    r * ((diff / r).ln_1p().scale(alpha)).exp_m1()
                 };
                 let (ex, ey) = edge(k);
                 let (fx, fy) = edge(p);
                 let plus = grow(nx, (ex, ey)) - dot2((ux, uy), (ex, ey));
                 let minus = grow(p, (-fx, -fy)) + dot2((ux, uy), (fx, fy));
-                (r / mu_r).powf(alpha - T::one()) * (plus * q(k) + minus * q(p))
+                (r / V::splat(mu_r)).powf(alpha - T::one()) * (plus * q(k) + minus * q(p))
             }
         };
     }
-    let (cx, cy) = (xs - coords.centre.0, ys - coords.centre.1);
+    let (cx, cy) = (
+        xs - V::splat(coords.centre.0),
+        ys - V::splat(coords.centre.1),
+    );
     let distance = cx.hypot(cy);
-    let total = if distance > cast::<T>(2.0) * coords.diagonal {
+    let total = if distance.gt(V::splat(cast::<T>(2.0) * coords.diagonal)) {
         // W (X - C) = sum w_k (P_k - C) (linear precision), along X - C.
         let (ux, uy) = (cx / distance, cy / distance);
-        let mut along = T::zero();
+        let mut along = zero;
         for (w, v) in out.iter().zip(g) {
-            along += *w * dot2((ux, uy), (v.px - coords.centre.0, v.py - coords.centre.1));
+            along = along + *w * dot2((ux, uy), (v.px - coords.centre.0, v.py - coords.centre.1));
         }
         along / distance
     } else {
-        out.iter().fold(T::zero(), |s, w| s + *w)
+        out.iter().fold(zero, |s, w| s + *w)
     };
     Ok(Robust::Weights(total, factor))
 }
@@ -272,27 +284,53 @@ impl<'a, V> FirstPass<'a, V> {
     }
 }
 
+/// Edge `k`'s doubled area `A2_k = (P_{k+1} - P_k) x (X - P_j)`, from `D_j = X - P_j` for
+/// either end `j` of the edge (the same product).
+#[inline(always)]
+fn doubled_area<T: Real, V: Num<Scalar = T>>(g: &VertexData<T>, (dx, dy): (V, V)) -> V {
+    V::splat(g.ex) * dy - V::splat(g.ey) * dx
+}
+
+/// `c_k = r_k^alpha` from `D_k = X - P_k`.
+#[inline(always)]
+fn distance_power<T: Real, V: Num<Scalar = T>>(power: Power<T>, (dx, dy): (V, V)) -> V {
+    let s = dx * dx + dy * dy;
+    match power {
+        Power::Zero => V::one(),
+        Power::Two => s,
+        Power::One => s.sqrt(),
+        _ => power.apply(s.sqrt()),
+    }
+}
+
+/// Vertex `k`'s doubled area `B2_k = (X - P_j) x (P_{k+1} - P_{k-1})` of `(P_{k-1}, X,
+/// P_{k+1})`, from `D_j = X - P_j` for `j = k - 1` or `k + 1` (the same product).
+#[inline(always)]
+fn spread_area<T: Real, V: Num<Scalar = T>>(g: &VertexData<T>, (px, py): (V, V)) -> V {
+    px * V::splat(g.ky) - py * V::splat(g.kx)
+}
+
+/// The numerator `N_k = c_{k+1} A2_{k-1} + c_k B2_k + c_{k-1} A2_k` of vertex `k`'s weight
+/// (`c` and `a` of vertices / edges `k - 1`, `k`, `k + 1`).
+#[inline(always)]
+fn numerator<V: Num>([c_prev, c_k, c_next]: [V; 3], [a_prev, a_k]: [V; 2], b_k: V) -> V {
+    c_next * a_prev + c_k * b_k + c_prev * a_k
+}
+
 /// Edge `k`'s doubled area `A2_k` and, when `WITH_C`, vertex `k`'s `c_k` and `B2_k`, from
 /// `D_k = X - P_k` and `D_{k-1}`.
 #[inline(always)]
 fn edge_terms<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
     g: &VertexData<T>,
     power: Power<T>,
-    (dx, dy): (V, V),
-    (px, py): (V, V),
+    d: (V, V),
+    prev: (V, V),
 ) -> (V, V, V) {
-    let area = V::splat(g.ex) * dy - V::splat(g.ey) * dx;
+    let area = doubled_area(g, d);
     if !WITH_C {
         return (area, V::one(), V::zero());
     }
-    let s = dx * dx + dy * dy;
-    let c = match power {
-        Power::Zero => V::one(),
-        Power::Two => s,
-        Power::One => s.sqrt(),
-        _ => power.apply(s.sqrt()),
-    };
-    (area, c, px * V::splat(g.ky) - py * V::splat(g.kx))
+    (area, distance_power(power, d), spread_area(g, prev))
 }
 
 /// Edge `k` of the first pass ([`edge_terms`], with `D_{k-1}` in `prev`, moved on to `D_k`):
@@ -372,7 +410,7 @@ fn vertex_weight<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
     (k, p, nx): (usize, usize, usize),
 ) -> V {
     let numerator = if WITH_C {
-        f.c[nx] * f.a[p] + f.c[k] * f.b[k] + f.c[p] * f.a[k]
+        numerator([f.c[p], f.c[k], f.c[nx]], [f.a[p], f.a[k]], f.b[k])
     } else {
         V::splat(geometry[k].corner)
     };
@@ -514,12 +552,13 @@ impl<T: Real> FloaterHormannKos<T> {
     }
 
     /// The offsets of `x` (into `offsets`) and where it is: at a vertex or on an edge (the
-    /// boundary coordinates are then in `out`), or off the boundary; `area` holds the doubled
-    /// areas of the first pass.
+    /// boundary coordinates are then in `out`), or off the boundary. `area` holds the doubled
+    /// areas of the first pass (from the first end of each edge); they are replaced by the
+    /// cross products from the nearer end, which keep their digits next to either end.
     fn locate(
         &self,
         x: &Point<T, 2>,
-        area: &[T],
+        area: &mut [T],
         offsets: &mut [[T; 3]],
         out: &mut [T],
     ) -> Location {
@@ -527,10 +566,12 @@ impl<T: Real> FloaterHormannKos<T> {
         if let Some(vertex) = polygon_offsets(&self.vertices, self.inv_scale, x, offsets, out) {
             return vertex;
         }
-        for (i, &a2) in area[..n].iter().enumerate() {
+        for (i, a2) in area[..n].iter_mut().enumerate() {
             let j = (i + 1) % n;
             let (di, dj) = (at(offsets, i), at(offsets, j));
-            if on_edge(a2, di, dj) {
+            let near = if dj.r < di.r { dj } else { di };
+            *a2 = doubled_area(&self.geometry[i], (near.x, near.y));
+            if on_edge(*a2, di, dj) {
                 return edge_coordinates(out, (i, j), (di, dj));
             }
         }
@@ -574,16 +615,45 @@ impl<T: Real> FloaterHormannKos<T> {
         (f, unusual)
     }
 
-    /// [`robust_weights`] at `x`, from the first pass's areas and the offsets of [`locate`].
+    /// [`robust_weights`] at `x`, from the areas of [`locate`].
     fn robust(
         &self,
         x: &Point<T, 2>,
         a: &mut [T],
-        offsets: &[[T; 3]],
         out: &mut [T],
-    ) -> Result<Robust<T>, EvalError> {
+    ) -> Result<Robust<T, T>, EvalError> {
         let xs = (x[0] * self.inv_scale, x[1] * self.inv_scale);
-        robust_weights(self, xs, a, offsets, out)
+        robust_weights(self, xs, a, out)
+    }
+
+    /// The coordinates at `x` into `out`, and where `x` is: on the boundary (the boundary's
+    /// coordinates) or off it (the normalized weights).
+    fn evaluate_located(
+        &self,
+        x: &Point<T, 2>,
+        workspace: &mut Workspace<T, 2>,
+        out: &mut [T],
+    ) -> Result<Location, EvalError> {
+        check_query(x, out, self.vertices.len())?;
+        let (offsets, scratch) = self.scratch(workspace);
+        let (f, unusual) = self.first_at(x, scratch);
+        // Only a point near an edge's line can be on the boundary.
+        let total = if unusual {
+            let location = self.locate(x, f.a, offsets, out);
+            if location.on_boundary() {
+                return Ok(location);
+            }
+            match self.robust(x, f.a, out)? {
+                Robust::Weights(total, _) => total,
+                Robust::OnEdge(i, j) => {
+                    let ends = (at(offsets, i), at(offsets, j));
+                    return Ok(edge_coordinates(out, (i, j), ends));
+                }
+            }
+        } else {
+            self.weights(&f, out)
+        };
+        normalize(out, total).map(|_| Location::Off)
     }
 
     /// Splits the workspace into the offsets (`[x, y, r]` per vertex) and `4 n` scalars for
@@ -608,22 +678,21 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
         workspace: &mut Workspace<T, 2>,
         out: &mut [T],
     ) -> Result<(), EvalError> {
-        check_query(x, out, self.vertices.len())?;
-        let (offsets, scratch) = self.scratch(workspace);
-        let (f, unusual) = self.first_at(x, scratch);
-        // Only a point near an edge's line can be on the boundary.
-        let total = if unusual {
-            if self.locate(x, f.a, offsets, out).on_boundary() {
-                return Ok(());
-            }
-            match self.robust(x, f.a, offsets, out)? {
-                Robust::Weights(total, _) => total,
-                Robust::OnEdge(_) => return Ok(()),
-            }
-        } else {
-            self.weights(&f, out)
-        };
-        normalize(out, total)
+        self.evaluate_located(x, workspace, out).map(|_| ())
+    }
+
+    /// The coordinates at `x` (as [`evaluate`](Self::evaluate)) and their gradients, accurate
+    /// next to the edges and vertices too; fails as `evaluate` does, and with
+    /// [`EvalError::OnBoundary`] on an edge (edge `i` runs from vertex `i` to `i + 1`) or at a
+    /// vertex (the edge that starts there), where the coordinates are not differentiable.
+    fn evaluate_with_gradients(
+        &self,
+        x: &Point<T, 2>,
+        workspace: &mut Workspace<T, 2>,
+        out: &mut [T],
+        gradients: &mut [T],
+    ) -> Result<(), EvalError> {
+        self.gradients(x, workspace, out, gradients)
     }
 
     /// The coordinates at many points, equal bit for bit to [`evaluate`](Self::evaluate) at
@@ -656,17 +725,13 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
         // areas (a factor 2, exact).
         let unit = (T::one() / self.inv_scale).powf(self.alpha - cast::<T>(2.0)) * cast::<T>(2.0);
         if unusual {
-            let factor = match self.robust(x, f.a, offsets, out)? {
+            let factor = match self.robust(x, f.a, out)? {
                 Robust::Weights(_, factor) => factor,
-                Robust::OnEdge(location) => {
-                    return Err(location
-                        .boundary_error(|v| v)
-                        .unwrap_or(EvalError::Undefined))
-                }
+                Robust::OnEdge(facet, _) => return Err(EvalError::OnBoundary { facet }),
             };
             let mut total = T::zero();
             for o in out.iter_mut() {
-                *o = *o / factor * unit;
+                *o = *o / factor[0] / factor[1] * unit;
                 total += *o;
             }
             return Ok(total);

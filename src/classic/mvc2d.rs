@@ -289,7 +289,8 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
     /// The coordinates at `x` (as [`evaluate`](Self::evaluate)) and their gradients, accurate
     /// at any distance from the polygon (next to an edge or a vertex too); fails as `evaluate`
     /// does, and with [`EvalError::OnBoundary`] on an edge (edge `i` runs from vertex `i` to
-    /// `i + 1`) or at a vertex (the edge that starts there), where the gradient jumps.
+    /// `i + 1`) or at a vertex (the edge that starts there), where the gradients are not
+    /// evaluated (the coordinates are not differentiable at a vertex).
     fn evaluate_with_gradients(
         &self,
         x: &Point<T, 2>,

@@ -107,8 +107,8 @@ enum Outcome<V, T> {
     OutOfRange,
 }
 
-/// What the 3D mean value formulas need beyond [`Num`], for one point: the value to branch on,
-/// the arctangents and `hypot`. Implemented by the scalar and by its dual numbers (for the
+/// What the 3D mean value formulas need beyond [`Num`], for one point: the value to branch on
+/// and the arctangents. Implemented by the scalar and by its dual numbers (for the
 /// gradients, [`crate::dual::Dual`]).
 pub(crate) trait Smooth: Num<Mask = bool> {
     /// The value (without derivatives).
@@ -117,8 +117,6 @@ pub(crate) trait Smooth: Num<Mask = bool> {
     fn atan(self) -> Self;
     /// `atan2(self, x)`, the angle of `(x, self)`.
     fn atan2(self, x: Self) -> Self;
-    /// `sqrt(self^2 + other^2)` without overflow.
-    fn hypot(self, other: Self) -> Self;
 }
 
 impl<T: Real> Smooth for T {
@@ -133,10 +131,6 @@ impl<T: Real> Smooth for T {
     #[inline(always)]
     fn atan2(self, x: T) -> T {
         nalgebra::RealField::atan2(self, x)
-    }
-    #[inline(always)]
-    fn hypot(self, other: T) -> T {
-        nalgebra::ComplexField::hypot(self, other)
     }
 }
 
@@ -680,7 +674,7 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
 
     /// The coordinates at `x` (as [`evaluate`](Self::evaluate)) and their gradients; fails as
     /// `evaluate` does, and with [`EvalError::OnBoundary`] on a triangle (or at a vertex: the
-    /// first triangle that has it), where the gradient jumps.
+    /// first triangle that has it), where the gradients are not evaluated.
     fn evaluate_with_gradients(
         &self,
         x: &Point<T, 3>,

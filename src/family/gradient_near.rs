@@ -35,7 +35,7 @@ struct Reference<T, const N: usize> {
 }
 
 impl<T: Real, const N: usize> YanSchaefer<T, N> {
-    /// Whether the point is on a facet for the gradients (which jump there): exactly at a
+    /// Whether the point is on a facet for the gradients (not evaluated there): exactly at a
     /// vertex, or some facet's `d` at most `16 eps^2` times its distance `r` to the facet's
     /// nearest vertex (at most 1). Measured from that vertex, as [`Self::per_point_local`] does,
     /// the height of a point on the facet comes out as about `eps r`, and `d` as about

@@ -882,17 +882,226 @@ fn mean_value_3d_gradients_far_away() {
     );
 }
 
+/// Floater–Hormann–Kós coordinates (`c = r^alpha`, integer `alpha`) of a convex polygon and
+/// their gradients at `x`: `w_i = (c_{i+1} A_{i-1} + c_i B_i + c_{i-1} A_i) / (A_{i-1} A_i)`
+/// (Eq. 3), every weight multiplied by the product of the smallest area and its smaller
+/// neighbour (cancelled where they divide), so that nothing overflows next to a vertex.
+fn fhk_reference(polygon: &[Point<f64, 2>], alpha: i32, x: &Point<f64, 2>) -> (Vec<f64>, Vec<f64>) {
+    let n = polygon.len();
+    let (d, inv) = differences(polygon, x);
+    let spans = spans(polygon, inv);
+    let half = DD::new(0.5);
+    let c: Vec<Dual<2>> = d
+        .iter()
+        .map(|d| {
+            let r = length(d);
+            match alpha {
+                0 => Dual::constant(DD::ONE),
+                1 => r,
+                _ => r * r,
+            }
+        })
+        .collect();
+    let cross = |a: &[Dual<2>; 2], b: &[Dual<2>; 2]| a[0] * b[1] - a[1] * b[0];
+    let area: Vec<Dual<2>> = (0..n)
+        .map(|i| cross(&d[i], &d[(i + 1) % n]).scale(half))
+        .collect();
+    let num: Vec<Dual<2>> = (0..n)
+        .map(|i| {
+            let (p, q) = ((i + n - 1) % n, (i + 1) % n);
+            // B_i = [P_{i-1}, X, P_{i+1}] = (X - P_{i-1}) x (P_{i+1} - P_{i-1}) / 2, from the
+            // nearer of the two (the same product), so that it keeps its digits next to it.
+            let e = [spans[p][0] - spans[q][0], spans[p][1] - spans[q][1]];
+            let near = if length(&d[q]).v < length(&d[p]).v {
+                &d[q]
+            } else {
+                &d[p]
+            };
+            let b = (near[0].scale(e[1]) - near[1].scale(e[0])).scale(-half);
+            c[q] * area[p] + c[i] * b + c[p] * area[i]
+        })
+        .collect();
+    let m = (0..n)
+        .min_by(|&a, &b| area[a].v.abs().partial_cmp(&area[b].v.abs()).unwrap())
+        .unwrap();
+    let (before, after) = ((m + n - 1) % n, (m + 1) % n);
+    let m2 = if area[before].v.abs() < area[after].v.abs() {
+        before
+    } else {
+        after
+    };
+    let w: Vec<Dual<2>> = (0..n)
+        .map(|k| {
+            let den = [(k + n - 1) % n, k];
+            let mut v = num[k];
+            for i in [m, m2] {
+                if !den.contains(&i) {
+                    v = v * area[i];
+                }
+            }
+            for i in den {
+                if i != m && i != m2 {
+                    v = v / area[i];
+                }
+            }
+            v
+        })
+        .collect();
+    normalize(&w, total(&w, &d, &spans))
+}
+
+/// Convex polygons: a perturbed 9-gon with vertex 0 at the origin, a stretched hexagon.
+fn convex_polygons() -> Vec<Vec<Point<f64, 2>>> {
+    let nine = perturb(&regular_polygon(9, 1.0), &mut Rng(3), 0.05);
+    let nine: Vec<Point<f64, 2>> = nine.iter().map(|p| p - nine[0]).collect();
+    let hexagon: Vec<Point<f64, 2>> = regular_polygon(6, 1.0)
+        .iter()
+        .map(|p| Point::from([2.0 * p[0] + 0.3, p[1] - 0.1]))
+        .collect();
+    vec![nine, hexagon]
+}
+
+#[test]
+fn floater_hormann_kos_gradients_match_the_reference_at_every_distance() {
+    let (mut inside, mut edges, mut vertices) =
+        (Worst::default(), Worst::default(), Worst::default());
+    let mut rng = Rng(61);
+    for v in convex_polygons() {
+        let n = v.len();
+        let centre = v.iter().sum::<Point<f64, 2>>() / n as f64;
+        for alpha in [0, 1, 2] {
+            let c = gbc::FloaterHormannKos::new(v.clone(), alpha as f64).unwrap();
+            for _ in 0..50 {
+                // Inside: a convex combination of the centre and a vertex.
+                let k = (rng.uniform(0.0, n as f64) as usize).min(n - 1);
+                let x = centre + (v[k] - centre) * rng.uniform(0.0, 0.95);
+                let (_, reference) = fhk_reference(&v, alpha, &x);
+                inside.check(&c, &v, &x, &reference, 1e-12);
+            }
+            for i in 0..n {
+                for t in [0.5, 0.03] {
+                    for h in [1e-3, 1e-6, 1e-9, 1e-12, 1e-14] {
+                        for x in next_to_edge(&v, i, t, h) {
+                            let (_, reference) = fhk_reference(&v, alpha, &x);
+                            edges.check(&c, &v, &x, &reference, 1e-12);
+                        }
+                    }
+                }
+            }
+            for (k, p) in v.iter().enumerate() {
+                let inward = (centre - p).normalize();
+                let smallest = if p.amax() == 0.0 { 1e-100 } else { 1e-14 };
+                for turn in [-0.3, 0.0, 0.25] {
+                    let (s, co) = f64::sin_cos(turn);
+                    let u = Point::from([
+                        co * inward[0] - s * inward[1],
+                        s * inward[0] + co * inward[1],
+                    ]);
+                    for r in [1e-2, 1e-5, 1e-8, 1e-12, 1e-14, 1e-50, 1e-100, 1e-300] {
+                        let x = p + u * r;
+                        if x == *p {
+                            continue;
+                        }
+                        // Below 1e-100 against the reference at 1e-100 in the same direction
+                        // (the gradient's limit along the ray, to about 1e-100).
+                        let at = if r < smallest { p + u * smallest } else { x };
+                        if r < smallest && p.amax() != 0.0 {
+                            continue;
+                        }
+                        let (_, reference) = fhk_reference(&v, alpha, &at);
+                        vertices.check(&c, &v, &x, &reference, 1e-12);
+                    }
+                }
+                let _ = k;
+            }
+        }
+    }
+    eprintln!(
+        "FloaterHormannKos (alpha 0, 1, 2): inside {:.1e} (identities {:.1e}); next to edges \
+         (1e-3 to 1e-14) {:.1e} ({:.1e}); next to vertices (1e-2 to 1e-300) {:.1e} ({:.1e})",
+        inside.reference,
+        inside.identities,
+        edges.reference,
+        edges.identities,
+        vertices.reference,
+        vertices.identities
+    );
+}
+
+#[test]
+fn floater_hormann_kos_gradients_far_away() {
+    let mut worst = Worst::default();
+    let mut fast = 1.0f64;
+    let mut rng = Rng(29);
+    for v in convex_polygons() {
+        for alpha in [0, 1, 2] {
+            let c = gbc::FloaterHormannKos::new(v.clone(), alpha as f64).unwrap();
+            for _ in 0..20 {
+                let u = rng.unit::<2>();
+                // The reference's numerators cancel like the distance squared (to 1e-16 of
+                // them at 1e8 in double-double): against it to 1e4; with alpha = 1 (the mean
+                // value coordinates of the convex polygon) against `mvc2d_reference` to 1e150.
+                // In some directions the Wachspress and discrete harmonic coordinates grow
+                // like the distance squared (W cancels like 1 / r; at 1e4 they are 5e6): the
+                // problem's condition grows with them.
+                for r in [1e2, 1e4, 1e6, 1e10, 1e30, 1e150] {
+                    let x = v[0] + u * r;
+                    if alpha == 1 {
+                        let (_, reference) = mvc2d_reference(&v, &x);
+                        worst.check(&c, &v, &x, &reference, 1e-12);
+                    } else if r <= 1e4 {
+                        let (l, reference) = fhk_reference(&v, alpha, &x);
+                        // Where the coordinates grow faster than the distance, both bounds
+                        // grow with them.
+                        let growth = l.iter().fold(1.0f64, |m, l| m.max(l.abs() / r / 10.0));
+                        worst.check_with(&c, &v, &x, &reference, 1e-12 * growth, 1e-13 * growth);
+                        fast = fast.max(growth);
+                    }
+                }
+                // Farther, where squares of the distances overflow: finite where `evaluate`
+                // succeeds (with its values), its error where it does not (Wachspress and
+                // discrete harmonic coordinates grow like the distance squared in some
+                // directions, and overflow).
+                for r in [1e160, 1e300] {
+                    let x = v[0] + u * r;
+                    match (with_gradients(&c, &x), c.coordinates(&x)) {
+                        (Ok((l, g)), Ok(values)) => {
+                            assert_eq!(l, values);
+                            assert!(g.iter().all(|g| g.is_finite()), "{x:?}: {g:?}");
+                        }
+                        (Err(e), Err(f)) => assert_eq!(e, f, "{x:?}"),
+                        (g, l) => panic!("alpha {alpha} at {x:?}: {g:?} but {l:?}"),
+                    }
+                }
+            }
+        }
+    }
+    eprintln!(
+        "FloaterHormannKos far away (1e2 to 1e4; alpha = 1 to 1e150): gradients {:.1e}, \
+         identities {:.1e} (tolerances times up to {fast:.1e}, the coordinates' growth beyond \
+         10 r)",
+        worst.reference, worst.identities
+    );
+}
+
 #[test]
 fn classic_gradients_on_the_boundary_are_errors() {
     let square: Vec<Point<f64, 2>> = [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]
         .map(Point::from)
         .to_vec();
     let c = gbc::FloaterHormannKos::wachspress(square.clone()).unwrap();
-    // (Floater-Hormann-Kos has no gradients yet.)
-    assert_eq!(
-        with_gradients(&c, &Point::from([1.0, 0.5])).unwrap_err(),
-        EvalError::NoGradients
-    );
+    for (x, facet) in [
+        ([1.0, 0.0], 0),
+        ([2.0, 0.5], 1),
+        ([2.0, 1.0], 2),
+        ([0.0, 0.25], 3),
+    ] {
+        assert_eq!(
+            with_gradients(&c, &Point::from(x)).unwrap_err(),
+            EvalError::OnBoundary { facet },
+            "{x:?}"
+        );
+    }
     let (v, f) = dented_cube();
     let c = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
     for (i, t) in f.iter().enumerate() {
@@ -911,6 +1120,10 @@ fn classic_gradients_on_the_boundary_are_errors() {
 #[test]
 fn classic_gradient_batches_equal_single_points_bit_for_bit() {
     let mut rng = Rng(88);
+    let v = convex_polygons().remove(1);
+    let points: Vec<Point<f64, 2>> = (0..41).map(|_| rng.point::<2>(0.8)).collect();
+    let fhk = gbc::FloaterHormannKos::mean_value(v.clone()).unwrap();
+    batches_equal_single_points(&fhk, &points);
     let (m, f) = meshes().remove(0);
     let c = gbc::MeanValue3d::new(m, f).unwrap();
     let points: Vec<Point<f64, 3>> = (0..23).map(|_| rng.point::<3>(1.2)).collect();
@@ -920,6 +1133,18 @@ fn classic_gradient_batches_equal_single_points_bit_for_bit() {
 #[test]
 fn classic_gradients_in_f32() {
     let mut rng = Rng(14);
+    let v = convex_polygons().remove(1);
+    for alpha in [0.0, 1.0, 2.0] {
+        let c64 = gbc::FloaterHormannKos::new(v.clone(), alpha).unwrap();
+        let c32 = gbc::FloaterHormannKos::new(to_f32(&v), alpha as f32).unwrap();
+        for _ in 0..50 {
+            let x32 = rng.point::<2>(0.8).map(|c| c as f32);
+            let (_, g) = with_gradients(&c64, &x32.map(f64::from)).unwrap();
+            let (_, g32) = with_gradients(&c32, &x32).unwrap();
+            let g32: Vec<f64> = g32.iter().map(|&v| f64::from(v)).collect();
+            assert!(gradient_error(&g32, &g) < 1e-5, "{x32:?}");
+        }
+    }
     let (m, f) = meshes().remove(0);
     let c64 = gbc::MeanValue3d::new(m.clone(), f.clone()).unwrap();
     let c32 = gbc::MeanValue3d::new(to_f32(&m), f).unwrap();

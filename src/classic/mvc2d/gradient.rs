@@ -25,7 +25,7 @@
 //!
 //! Closer to a vertex than [`tolerance::gradient_pull`] (where squares of the distances
 //! underflow) the gradient is that of the point in the same direction at that distance. On an
-//! edge or at a vertex the gradient jumps: [`EvalError::OnBoundary`] with the edge.
+//! edge or at a vertex: [`EvalError::OnBoundary`] with the edge.
 
 use super::{power_of_two_near, MeanValue2d};
 use crate::classic::{pull_distance, quotient_gradients, Offset};

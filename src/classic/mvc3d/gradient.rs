@@ -40,7 +40,7 @@ impl<T: Real, const N: usize> Smooth for Dual<T, N> {
     /// origin).
     #[inline(always)]
     fn atan2(self, x: Self) -> Self {
-        let r = Smooth::hypot(self.v, x.v);
+        let r = Num::hypot(self.v, x.v);
         let angle = Smooth::atan2(self.v, x.v);
         if r == T::zero() {
             return Dual::new(angle, [T::zero(); N]);
@@ -50,16 +50,6 @@ impl<T: Real, const N: usize> Smooth for Dual<T, N> {
             angle,
             std::array::from_fn(|k| (c * self.g[k] - s * x.g[k]) / r),
         )
-    }
-
-    #[inline(always)]
-    fn hypot(self, other: Self) -> Self {
-        let h = Smooth::hypot(self.v, other.v);
-        if h == T::zero() {
-            return Dual::new(h, [T::zero(); N]);
-        }
-        let (a, b) = (self.v / h, other.v / h);
-        Dual::new(h, std::array::from_fn(|k| a * self.g[k] + b * other.g[k]))
     }
 }
 
