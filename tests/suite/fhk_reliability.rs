@@ -107,3 +107,27 @@ fn fhk_accepts_convex_polygons_with_many_vertices_in_f32() {
         }
     }
 }
+
+/// The mean value member (`alpha = 1`) of a convex polygon is `MeanValue2d`: the two agree to
+/// 1e-13 of `max |lambda|` from 10 to 1e300 times the size away (where W, the sum of weights
+/// that fall like the distance, would be subnormal unless the weights are scaled by it).
+#[test]
+fn fhk_mean_value_member_equals_mean_value_2d_far_away() {
+    let v = perturb(&regular_polygon(7, 1.0), &mut Rng(5), 0.1);
+    let fhk = FloaterHormannKos::mean_value(v.clone()).unwrap();
+    let mvc = gbc::MeanValue2d::new(v.clone()).unwrap();
+    for e in (1..=300).step_by(13) {
+        for k in 0..5 {
+            let t = 0.4 + 1.3 * k as f64;
+            let x = Point::<f64, 2>::from([t.cos(), t.sin()]) * 10f64.powi(e);
+            let a = fhk.coordinates(&x).unwrap();
+            let b = mvc.coordinates(&x).unwrap();
+            let scale = b.iter().fold(0.0f64, |m, l| m.max(l.abs()));
+            let error = a
+                .iter()
+                .zip(&b)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs() / scale));
+            assert!(error <= 1e-13, "{error:e} at {x:?}");
+        }
+    }
+}
