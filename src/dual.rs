@@ -225,6 +225,52 @@ impl<V: Num, const N: usize> Num for Dual<V, N> {
     }
 }
 
+/// Writes `grad lambda_v = (grad w_v - lambda_v grad W) / W` (`lambda_v = w_v / W`) into row
+/// `v` of `gradients` for every one of the `n` weights `weight(v)` but the one with the
+/// largest coordinate (the first on ties), and that one as minus the sum of the others: next
+/// to a vertex its weight's gradient is large and its coordinate near 1, so the quotient rule
+/// would cancel there, while the others' terms are of the size of their results. Whether `W`
+/// is nonzero and every gradient finite.
+#[inline(always)]
+pub(crate) fn quotient_rule<T: crate::Real, const N: usize>(
+    n: usize,
+    weight: impl Fn(usize) -> Dual<T, N>,
+    total: Dual<T, N>,
+    gradients: &mut [T],
+) -> bool {
+    let inv = T::one() / total.v;
+    if !(inv.is_finite() && total.v != T::zero()) {
+        return false;
+    }
+    let mut dominant = (0, -T::one());
+    for v in 0..n {
+        let l = (weight(v).v * inv).abs();
+        if l > dominant.1 {
+            dominant = (v, l);
+        }
+    }
+    let dominant = dominant.0;
+    let mut sum = [T::zero(); N];
+    let mut ok = true;
+    for (v, row) in gradients.chunks_exact_mut(N).take(n).enumerate() {
+        if v == dominant {
+            continue;
+        }
+        let w = weight(v);
+        let l = w.v * inv;
+        for k in 0..N {
+            let g = (w.g[k] - l * total.g[k]) * inv;
+            row[k] = g;
+            sum[k] += g;
+            ok &= g.is_finite();
+        }
+    }
+    for k in 0..N {
+        gradients[dominant * N + k] = -sum[k];
+    }
+    ok
+}
+
 #[cfg(test)]
 mod tests {
     use super::Dual;

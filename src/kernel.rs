@@ -148,9 +148,9 @@ where
 
 /// The last step of a gradient kernel: from the accumulated `(w_v, grad w_v)` of every vertex
 /// (`acc`) and `(W, grad W)` (`total`), row `i` gets `lambda_v = w_v / W` and its gradient
-/// `(grad w_v - lambda_v grad W) / W` of lane `i`, for every lane that is `usable`, as the
-/// one-point path computes them; returns the bit mask of the other lanes and of those where a
-/// value or a gradient is not finite.
+/// `(grad w_v - lambda_v grad W) / W` of lane `i` ([`crate::dual::quotient_rule`]), for every
+/// lane that is `usable`, as the one-point path computes them; returns the bit mask of the
+/// other lanes and of those where a value or a gradient is not finite.
 #[inline(always)]
 pub(crate) fn write_gradient_rows<T: Real, const N: usize>(
     rows: [&mut [T]; LANES],
@@ -167,15 +167,13 @@ pub(crate) fn write_gradient_rows<T: Real, const N: usize>(
         }
         let inv = T::one() / total.v.0[i];
         let mut ok = inv.is_finite();
-        for ((o, g), a) in row.iter_mut().zip(grad.chunks_exact_mut(N)).zip(acc) {
+        for (o, a) in row.iter_mut().zip(acc) {
             let l = a.v.0[i] * inv;
             *o = l;
             ok &= l.is_finite();
-            for (k, gk) in g.iter_mut().enumerate() {
-                *gk = (a.g[k].0[i] - l * total.g[k].0[i]) * inv;
-                ok &= gk.is_finite();
-            }
         }
+        let lane = |d: &Dual<Lanes<T>, N>| Dual::new(d.v.0[i], d.g.map(|g| g.0[i]));
+        ok &= crate::dual::quotient_rule(acc.len(), |v| lane(&acc[v]), lane(&total), grad);
         if !ok {
             redo |= 1 << i;
         }

@@ -236,47 +236,12 @@ pub(crate) fn pull_distance<T: Real>() -> T {
     }
 }
 
-/// The index of the largest of `values` (the first on ties).
-fn arg_max<T: Real>(values: impl Iterator<Item = T>) -> usize {
-    let mut best = (0, -T::one());
-    for (i, v) in values.enumerate() {
-        if v > best.1 {
-            best = (i, v);
-        }
-    }
-    best.0
-}
-
-/// Writes `grad lambda_k = (grad w_k - lambda_k grad W) / W` for every vertex but the one with
-/// the largest coordinate, and that one as minus the sum of the others (so that next to a
-/// vertex, where its weight's gradient is large and its coordinate near 1, nothing cancels).
-/// Whether every gradient is finite.
+/// The quotient rule of [`crate::dual::quotient_rule`] for the weights `weights` and their sum
+/// `total`. Whether every gradient is finite.
 pub(crate) fn quotient_gradients<T: Real, const N: usize>(
     weights: &[Dual<T, N>],
     total: Dual<T, N>,
     gradients: &mut [T],
 ) -> bool {
-    let inv = T::one() / total.v;
-    if !(inv.is_finite() && total.v != T::zero()) {
-        return false;
-    }
-    let dominant = arg_max(weights.iter().map(|w| (w.v * inv).abs()));
-    let mut sum = [T::zero(); N];
-    let mut ok = true;
-    for (v, (row, w)) in gradients.chunks_exact_mut(N).zip(weights).enumerate() {
-        if v == dominant {
-            continue;
-        }
-        let l = w.v * inv;
-        for k in 0..N {
-            let g = (w.g[k] - l * total.g[k]) * inv;
-            row[k] = g;
-            sum[k] += g;
-            ok &= g.is_finite();
-        }
-    }
-    for k in 0..N {
-        gradients[dominant * N + k] = -sum[k];
-    }
-    ok
+    crate::dual::quotient_rule(weights.len(), |v| weights[v], total, gradients)
 }

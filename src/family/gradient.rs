@@ -200,7 +200,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         let pairs = self.geometry.pairs.len();
         let (s, rest) = self.point_data(scratch);
         let dmin = s.d.iter().fold(largest_finite::<T>(), |m, d| m.min(d.v));
-        if snap || dmin <= self.local_origins * far || self.needs_near_form(&s, far) {
+        if snap || dmin <= tolerance::gradient_near::<T>() * far || self.needs_near_form(&s, far) {
             return self.gradients_near_point(x, workspace, out, gradients);
         }
         let acc = &rest[pairs..];
@@ -342,26 +342,23 @@ pub(super) fn normalize_values<T: Real, const N: usize>(
 }
 
 /// `grad lambda_v = (grad w_v - lambda_v grad W) / W` (with `lambda_v = w_v / W`, in units
-/// `far` times the shape's size) into rows of `gradients`; whether every one is finite.
+/// `far` times the shape's size) into rows of `gradients`, the largest coordinate's as minus
+/// the sum of the others ([`crate::dual::quotient_rule`]); whether every one is finite.
 pub(super) fn normalize_gradients<T: Real, const N: usize>(
     acc: &[Dual<T, N>],
     total: Dual<T, N>,
     gradients: &mut [T],
     far: T,
 ) -> bool {
-    let inv = T::one() / total.v;
-    let mut ok = inv.is_finite();
-    for (row, a) in gradients.chunks_exact_mut(N).zip(acc) {
-        let l = a.v * inv;
-        for (k, g) in row.iter_mut().enumerate() {
-            *g = (a.g[k] - l * total.g[k]) * inv;
-            if far != T::one() {
-                *g /= far;
-            }
-            ok &= g.is_finite();
+    if !crate::dual::quotient_rule(acc.len(), |v| acc[v], total, gradients) {
+        return false;
+    }
+    if far != T::one() {
+        for g in gradients.iter_mut() {
+            *g /= far;
         }
     }
-    ok
+    true
 }
 
 /// The generic path's gradients for [`LANES`] points at once: [`YanSchaefer::gradient_pass`]

@@ -25,30 +25,27 @@
 //! in {1, 2}; the custom `c` and the rows "1, gen" and "r, gen" (the same `c = 1` and `c = r`
 //! written as custom weightings) take the generic path, so every 2D row is measured on both.
 //!
-//! Measured on main at 435650d (merged into this branch), every probe and parameter (the
-//! ignored full tests included): the worst `max |g - g_ref| / max(1, max |g_ref|)` per distance
-//! class.
+//! Measured (every probe and parameter of the three tests below; the gradients take
+//! nearest-vertex origins within `1e-3` of a facet): the worst
+//! `max |g - g_ref| / max(1, max |g_ref|)` per distance class.
 //!
 //! | class                     | 2D       | 3D       | 4D       |
 //! |---------------------------|----------|----------|----------|
 //! | facet 1e-14..1e-10        | 1.2e-15  | 2.5e-15  | 5.6e-16  |
-//! | facet 1e-8..0.3           | 1.4e-15  | 5.0e-15  | 8.9e-16  |
-//! | facet near its faces      | 9.3e-3   | 1.5e-5   | 2.2e-14  |
-//! | ridge (3D: incl. spine)   | -        | 1.9e-3   | 6.1e-15  |
-//! | vertex 1e-12..1e-3        | 3.7e-4   | 2.6e-13  | 8.5e-16  |
-//! | far 1..1e6                | 1.9e-15  | 3.2e-15  | 1.0e-15  |
+//! | facet 1e-8..0.3           | 1.4e-15  | 5.5e-15  | 1.2e-15  |
+//! | facet near its faces      | 3.4e-10  | 1.5e-5   | 2.2e-14  |
+//! | ridge (3D: and spine)     | -        | 1.9e-3   | 6.1e-15  |
+//! | vertex 1e-12..1e-3        | 2.0e-15  | 1.5e-15  | 8.5e-16  |
+//! | far 1..1e6                | 1.9e-15  | 4.3e-15  | 1.0e-15  |
 //!
-//! Where it is above `1e-12`:
-//! - 2D next to vertices ("vertex", and "facet near its faces", which comes within `1e-12` of
-//!   a vertex along an edge), in the 2D fast paths only: the ring path with `c = r^alpha`
-//!   (`c = r`, `beta = 1`: `7.9e-5`; `c = r^2`: `3.7e-4`), the open 2D path (`Planar`) with
-//!   `c = r^alpha` and, at branching vertices (skeleton tree, graph), with `c = 1` as well
-//!   (`9.1e-5`); the error grows as `eps / distance` and the conditioning there is `3e-16`, so
-//!   it is the crate's. The generic path (the "gen" and custom rows) keeps `2.7e-13` at the
-//!   same points.
-//! - 3D next to the three-fin sheet's ridge and spine (`1.9e-3`) and along its edges near the
-//!   ridge ("facet near its faces", `1.5e-5`): ill-conditioned there (cond up to `1.1e-3`),
-//!   within the conditioned bound (`17 cond` at most).
+//! Where it is above `1e-12` the gradient is ill-conditioned, and the error is within the
+//! conditioned bound (`17 cond` at most): 3D next to the three-fin sheet's ridge and spine
+//! (`1.9e-3`) and along its edges near the ridge ("facet near its faces", `1.5e-5`, cond up to
+//! `1.1e-3`); 2D along an edge next to a vertex of a graph or an open polyline with
+//! `c = r^2, beta = 1` (`3.4e-10`). (2D next to vertices was `3.7e-4` in the fast paths before
+//! they handed such points to the generic path, and `4e-13` there before the gradients took
+//! nearest-vertex origins within `1e-3` of a facet and the dominant coordinate's gradient as
+//! minus the others'.)
 //!
 //! The minimal cases are the ignored `known_failure_*` tests at the end of this file; the tests
 //! without the classes next to vertices (`gradients_match_the_reference_in_2d_off_vertices`) run
@@ -460,7 +457,6 @@ fn measure_4d(bound: Bound, table: &mut Table, failures: &mut Vec<String>) {
 }
 
 #[test]
-#[ignore = "gradients 1e-3 from 2D vertices (fast and generic paths alike): identities 1e-13 to 4e-13 against the 1e-13 target, gradients within 4e-13 (before the fast paths handed points within 1e-3 of a vertex to the generic path: 3.7e-4 at 1e-12)"]
 fn gradients_match_the_reference_in_2d() {
     let (mut table, mut failures) = (Table::new(), Vec::new());
     measure_2d(Bound::Conditioned, &mut table, &mut failures);
@@ -789,7 +785,7 @@ fn generic_path_next_to_an_open_boundary_vertex_in_3d() {
 /// with `Rng(9483346529780761702)`, next to the vertex near `e_1`, identities `3.9e-11` (bound
 /// `1e-13`). 4D passes at every probe (`8.5e-16`).
 #[test]
-#[ignore = "gradient bug on main: identities 3.9e-11 > 1e-13 next to a 5D cross-polytope vertex"]
+#[ignore = "identities 2.1e-12 > 1e-13 next to a 5D cross-polytope vertex (3.9e-11 before the gradients took nearest-vertex origins within 1e-3 of a facet)"]
 fn known_failure_next_to_a_vertex_in_5d() {
     let cases = [
         (

@@ -315,7 +315,6 @@ proptest! {
 
     /// In 2D with every class of points, those next to vertices included.
     #[test]
-    #[ignore = "identities next to 2D vertices: 4.2e-13 against 1e-13 (was 1.5e-8 before the fast paths handed such points to the generic path)"]
     fn identities_values_and_differences_2d_next_to_vertices(
         kind in 0usize..6, beta in 0usize..4, w in 0usize..WEIGHTINGS, seed in any::<u64>()
     ) {
@@ -351,7 +350,7 @@ proptest! {
 
     /// In 5D with every class of points, those next to vertices included.
     #[test]
-    #[ignore = "gradient bug on main: identities fail next to 5D cross-polytope vertices with c = 1, beta = 1 (3.9e-11, 4.6e-13; see gradient_accuracy's known_failure_next_to_a_vertex_in_5d)"]
+    #[ignore = "identities fail next to 5D cross-polytope vertices with c = 1, beta = 1 (2.1e-12; 3.9e-11 before the gradients took nearest-vertex origins within 1e-3 of a facet; see gradient_accuracy's known_failure_next_to_a_vertex_in_5d)"]
     fn identities_values_and_differences_5d_next_to_vertices(
         kind in 0usize..3, beta in 0usize..4, w in 0usize..WEIGHTINGS, seed in any::<u64>()
     ) {
@@ -467,7 +466,6 @@ fn f32_gradients_match_f64_to_f32_precision() {
 
 /// [`f32_against_f64`] with points next to vertices as well.
 #[test]
-#[ignore = "f32 next to a 2D vertex (concave 7-gon, c = 1, beta = 1, 1e-5: 1.8e-3 > 5.4e-4 at [0.30000752, 0.7999934]; was 6.5e-3)"]
 fn f32_gradients_match_f64_to_f32_precision_next_to_vertices() {
     f32_against_f64(true);
 }
