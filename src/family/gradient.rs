@@ -410,9 +410,10 @@ impl<T: Real, const N: usize> GradientKernel<T, N> for YanSchaefer<T, N> {
         let dmin =
             s.d.iter()
                 .fold(Lanes::splat(largest_finite::<T>()), |m, d| m.min(d.v));
-        // The lanes the one-point path gives the boundary's form (`gradients_near_point`);
-        // the others take the centred form there too, exactly as here.
-        let near = dmin.le(Lanes::splat(self.local_origins)) | self.needs_near_form(&s, T::one());
+        // The lanes the one-point path gives the boundary's form (`gradients_near_point`: some
+        // d within `gradient_near`, which also holds where `needs_near_form` does); the others
+        // take the centred form there too, exactly as here.
+        let near = dmin.le(Lanes::splat(tolerance::gradient_near::<T>()));
         let redo = redo | failed | self.far_lanes(x) | (snap | near).bits();
         let usable = !LaneMask::from_bits(redo) & total.v.gt(Lanes::zero()) & total.v.is_finite();
         let acc = &rest[self.geometry.pairs.len()..];
