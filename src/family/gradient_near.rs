@@ -25,6 +25,7 @@ use crate::num::Num;
 use crate::simplex::householder;
 use crate::tolerance::{self, largest_finite};
 use crate::{Point, Real};
+use std::cmp::Ordering;
 
 /// A boundary face that the point is next to: its vertices, the barycentric coordinates of
 /// the point's projection onto its affine hull, and `x - x0` (scaled).
@@ -67,20 +68,26 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             })
     }
 
-    /// The face common to every active facet with `d <= near` (`None` if there is none or no
-    /// facet is that near), with the projection of the point onto it.
+    /// The face common to the active facets with `d <= near`, nearest first, as many of them
+    /// as have one (`None` if no facet is that near), with the projection of the point onto
+    /// it. (Next to a vertex of a 5D cross-polytope its 16 facets are within `1e-9` and a
+    /// facet without it within `1e-3`: the face is the vertex.)
     fn reference(&self, s: &PointData<'_, Dual<T, N>, N>, near: T) -> Option<Reference<T, N>> {
+        let mut order: Vec<usize> = (0..s.d.len()).filter(|&f| s.d[f].v <= near).collect();
+        order.sort_by(|&a, &b| s.d[a].v.partial_cmp(&s.d[b].v).unwrap_or(Ordering::Equal));
         let mut common: Option<Vec<usize>> = None;
-        for (f, d) in self.geometry.facets.iter().zip(s.d.iter()) {
-            if d.v > near {
-                continue;
+        for f in order {
+            let facet = &self.geometry.facets[f].vertices;
+            let next: Vec<usize> = match &common {
+                None => facet.to_vec(),
+                Some(c) => c.iter().copied().filter(|v| facet.contains(v)).collect(),
+            };
+            if next.is_empty() {
+                break;
             }
-            common = Some(match common {
-                None => f.vertices.to_vec(),
-                Some(c) => c.into_iter().filter(|v| f.vertices.contains(v)).collect(),
-            });
+            common = Some(next);
         }
-        let vertices = common.filter(|c| !c.is_empty())?;
+        let vertices = common?;
         let e0 = vertices[0];
         let diff0: Point<T, N> = Point::from(s.diffs[e0].map(|d| d.v));
         if vertices.len() == 1 {

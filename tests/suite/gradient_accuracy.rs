@@ -47,9 +47,9 @@
 //! nearest-vertex origins within `1e-3` of a facet and the dominant coordinate's gradient as
 //! minus the others'.)
 //!
-//! The minimal cases are the ignored `known_failure_*` tests at the end of this file; the tests
-//! without the classes next to vertices (`gradients_match_the_reference_in_2d_off_vertices`) run
-//! in CI until they are fixed.
+//! The minimal cases of defects found and fixed are the tests at the end of this file; the
+//! ignored `gradients_within_1e_12_at_every_probe` is the flat `1e-12` of the issue at the
+//! ill-conditioned probes too.
 
 use super::common::*;
 use super::gradient_reference::*;
@@ -782,11 +782,13 @@ fn generic_path_next_to_an_open_boundary_vertex_in_3d() {
 /// Next to vertices of the 5D cross-polytope (perturbed by up to 0.1, `c = 1`, `beta = 1`;
 /// the `proptest` cases of `gradient_properties`): measured on main at 2f1d1e5 and 435650d, with
 /// `Rng(13889056522045001668)`, `1.0e-4` from a vertex, error `4.6e-13`, identities `4.6e-13`;
-/// with `Rng(9483346529780761702)`, next to the vertex near `e_1`, identities `3.9e-11` (bound
-/// `1e-13`). 4D passes at every probe (`8.5e-16`).
+/// with `Rng(9483346529780761702)`, `1e-6` from the vertex near `e_1`, identities `3.9e-11`
+/// (bound `1e-13`), growing as `eps / r` (`2.4e-6` at `1e-12`): besides the vertex's 16
+/// facets a seventeenth was within the `1e-3` of the boundary's form, so that no face was
+/// common to the near facets and the centred form was taken. Passes since the reference face
+/// is that of the nearest facets that have one (`3e-16` from `1e-6` to `1e-15`).
 #[test]
-#[ignore = "identities 2.1e-12 > 1e-13 next to a 5D cross-polytope vertex (3.9e-11 before the gradients took nearest-vertex origins within 1e-3 of a facet)"]
-fn known_failure_next_to_a_vertex_in_5d() {
+fn next_to_a_vertex_in_5d() {
     let cases = [
         (
             13889056522045001668u64,

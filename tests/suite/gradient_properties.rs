@@ -350,7 +350,6 @@ proptest! {
 
     /// In 5D with every class of points, those next to vertices included.
     #[test]
-    #[ignore = "identities fail next to 5D cross-polytope vertices with c = 1, beta = 1 (2.1e-12; 3.9e-11 before the gradients took nearest-vertex origins within 1e-3 of a facet; see gradient_accuracy's known_failure_next_to_a_vertex_in_5d)"]
     fn identities_values_and_differences_5d_next_to_vertices(
         kind in 0usize..3, beta in 0usize..4, w in 0usize..WEIGHTINGS, seed in any::<u64>()
     ) {
