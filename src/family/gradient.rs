@@ -152,6 +152,38 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         (c_ref, qmin)
     }
 
+    /// The points whose gradients take the boundary's form with nearest-vertex origins
+    /// ([`Self::gradients_near_point`]): some `d` within [`tolerance::local_origins`] (where
+    /// the values take them too), [`Self::needs_near_form`], or a vertex within
+    /// [`tolerance::gradient_near`] (measured from a fixed vertex of each facet, `d` and its
+    /// gradient there lose `eps / r` at distance `r` from a vertex: `4e-13` at `1e-3`). The
+    /// points only near a facet's inside keep the centred form, accurate there at any
+    /// distance. The one-point path and the block kernels decide with this, alike.
+    #[inline(always)]
+    pub(super) fn takes_near_form<V: Num<Scalar = T>>(
+        &self,
+        s: &PointData<'_, Dual<V, N>, N>,
+        far: T,
+    ) -> V::Mask {
+        let largest = V::splat(largest_finite::<T>());
+        let mut dmin = largest;
+        for d in s.d.iter() {
+            dmin = dmin.min(d.v);
+        }
+        let mut rmin = largest;
+        for diff in s.diffs.iter() {
+            let mut r2 = diff[0].v * diff[0].v;
+            for c in diff.iter().skip(1) {
+                r2 = r2 + c.v * c.v;
+            }
+            rmin = rmin.min(r2);
+        }
+        let near = tolerance::gradient_near::<T>() * far;
+        dmin.le(V::splat(self.local_origins * far))
+            | self.needs_near_form(s, far)
+            | rmin.le(V::splat(near * near))
+    }
+
     /// The points that need the boundary's form of the gradients: at least
     /// [`tolerance::GRADIENT_NEAR_FACETS`] facets with `d` below [`tolerance::gradient_near`].
     #[inline(always)]
@@ -210,8 +242,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         }
         let pairs = self.geometry.pairs.len();
         let (s, rest) = self.point_data(scratch);
-        let dmin = s.d.iter().fold(largest_finite::<T>(), |m, d| m.min(d.v));
-        if snap || dmin <= tolerance::gradient_near::<T>() * far || self.needs_near_form(&s, far) {
+        if snap || self.takes_near_form(&s, far) {
             return self.gradients_near_point(x, workspace, out, gradients);
         }
         let acc = &rest[pairs..];
@@ -407,13 +438,9 @@ impl<T: Real, const N: usize> GradientKernel<T, N> for YanSchaefer<T, N> {
         let (snap, total) =
             self.gradient_pass(coords, scratch, Scaling::Rescaled, T::one(), custom);
         let (s, rest) = self.point_data(scratch);
-        let dmin =
-            s.d.iter()
-                .fold(Lanes::splat(largest_finite::<T>()), |m, d| m.min(d.v));
-        // The lanes the one-point path gives the boundary's form (`gradients_near_point`: some
-        // d within `gradient_near`, which also holds where `needs_near_form` does); the others
-        // take the centred form there too, exactly as here.
-        let near = dmin.le(Lanes::splat(tolerance::gradient_near::<T>()));
+        // The lanes the one-point path gives the boundary's form; the others take the centred
+        // form there too, exactly as here.
+        let near = self.takes_near_form(&s, T::one());
         let redo = redo | failed | self.far_lanes(x) | (snap | near).bits();
         let usable = !LaneMask::from_bits(redo) & total.v.gt(Lanes::zero()) & total.v.is_finite();
         let acc = &rest[self.geometry.pairs.len()..];
