@@ -98,10 +98,11 @@ impl<T: Real> FloaterHormannKos<T> {
         } else {
             self.inv_scale
         };
-        let scratch = workspace.duals(5 * n);
+        let scratch = workspace.duals(6 * n);
         let (d, rest) = scratch.split_at_mut(2 * n);
         let (d, _) = d.as_chunks_mut::<2>();
         let (r, rest) = rest.split_at_mut(n);
+        let (c, rest) = rest.split_at_mut(n);
         let (areas, weights) = rest.split_at_mut(n);
         for k in 0..n {
             let e = diff(k);
@@ -109,6 +110,7 @@ impl<T: Real> FloaterHormannKos<T> {
             let dy = D2::new(e[1] * unit, [T::zero(), unit]);
             d[k] = [dx, dy];
             r[k] = (dx * dx + dy * dy).sqrt();
+            c[k] = distance_power(self.power, (dx, dy));
         }
         let g = &self.geometry;
         let nearer = |i: usize, j: usize| if r[j].v < r[i].v { j } else { i };
@@ -134,10 +136,9 @@ impl<T: Real> FloaterHormannKos<T> {
             let mut value = if self.power == Power::Zero {
                 D2::splat(g[k].corner)
             } else {
-                let c = |j: usize| distance_power(self.power, (d[j][0], d[j][1]));
                 let [bx, by] = d[nearer(p, q)];
                 let b = spread_area(&g[k], (bx, by));
-                numerator([c(p), c(k), c(q)], [areas[p], areas[k]], b)
+                numerator([c[p], c[k], c[q]], [areas[p], areas[k]], b)
             };
             let den = [p, k];
             for &i in scale.iter().filter(|i| !den.contains(i)) {
