@@ -236,6 +236,36 @@ pub(crate) fn pull_distance<T: Real>() -> T {
     }
 }
 
+/// The differences `X - P_k` of a polygon's gradients, as a function of `k`: for a point
+/// closer to a vertex than [`pull_distance`] (largest coordinate difference, in units
+/// `1 / inv_scale`), those of the point in the same direction at that distance, taken from
+/// that vertex so that they keep their digits.
+pub(crate) fn gradient_differences<'a, T: Real>(
+    vertices: &'a [Point<T, 2>],
+    inv_scale: T,
+    x: &Point<T, 2>,
+) -> impl Fn(usize) -> Point<T, 2> + 'a {
+    let size = |d: &Point<T, 2>| d[0].abs().max(d[1].abs()) * inv_scale;
+    let (nearest, m) = vertices
+        .iter()
+        .enumerate()
+        .map(|(k, p)| (k, size(&(x - p))))
+        .fold((0, tolerance::largest_finite::<T>()), |b, c| {
+            if c.1 < b.1 {
+                c
+            } else {
+                b
+            }
+        });
+    let pull = pull_distance::<T>();
+    let pulled = (m < pull).then(|| (x - vertices[nearest]) * (pull / m));
+    let x = *x;
+    move |k: usize| match pulled {
+        Some(d) => d + (vertices[nearest] - vertices[k]),
+        None => x - vertices[k],
+    }
+}
+
 /// The quotient rule of [`crate::dual::quotient_rule`] for the weights `weights` and their sum
 /// `total`. Whether every gradient is finite.
 pub(crate) fn quotient_gradients<T: Real, const N: usize>(

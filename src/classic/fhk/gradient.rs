@@ -27,14 +27,13 @@ use super::{
     distance_power, doubled_area, numerator, power_of_two_below, robust_weights, spread_area,
     Robust,
 };
-use crate::classic::{pull_distance, quotient_gradients};
+use crate::classic::{gradient_differences, quotient_gradients};
 use crate::coordinates::{check_gradient_query, Workspace};
 use crate::dual::Dual;
 use crate::error::EvalError;
 use crate::located::Location;
 use crate::num::Num;
 use crate::power::Power;
-use crate::tolerance::largest_finite;
 use crate::{cast, Point, Real};
 
 type D2<T> = Dual<T, 2>;
@@ -65,27 +64,10 @@ impl<T: Real> FloaterHormannKos<T> {
         if cx.hypot(cy) > cast::<T>(2.0) * self.diagonal {
             return self.far_gradients((xs, ys), workspace, gradients);
         }
-        // The differences X - P_k, or for a point next to a vertex those of the point in the
-        // same direction at the pull distance (from that vertex, so that they keep their
-        // digits).
-        let size = |d: &Point<T, 2>| d[0].abs().max(d[1].abs()) * self.inv_scale;
-        let (nearest, m) = self
-            .vertices
-            .iter()
-            .enumerate()
-            .map(|(k, p)| (k, size(&(x - p))))
-            .fold(
-                (0, largest_finite::<T>()),
-                |b, c| if c.1 < b.1 { c } else { b },
-            );
-        let pull = pull_distance::<T>();
-        let pulled = (m < pull).then(|| (x - self.vertices[nearest]) * (pull / m));
-        let diff = |k: usize| match pulled {
-            Some(d) => d + (self.vertices[nearest] - self.vertices[k]),
-            None => x - self.vertices[k],
-        };
+        let diff = gradient_differences(&self.vertices, self.inv_scale, x);
         // In units of the scaled polygon, divided further by a power of two at the largest
         // difference when that is above 1 (far away).
+        let size = |d: &Point<T, 2>| d[0].abs().max(d[1].abs()) * self.inv_scale;
         let mut largest = T::zero();
         for k in 0..n {
             largest = largest.max(size(&diff(k)));

@@ -28,7 +28,7 @@
 //! edge or at a vertex: [`EvalError::OnBoundary`] with the edge.
 
 use super::{power_of_two_near, MeanValue2d};
-use crate::classic::{pull_distance, quotient_gradients, Offset};
+use crate::classic::{gradient_differences, quotient_gradients, Offset};
 use crate::coordinates::{check_gradient_query, Workspace};
 use crate::dual::Dual;
 use crate::error::EvalError;
@@ -54,25 +54,7 @@ impl<T: Real> MeanValue2d<T> {
         if let Some(v) = self.vertices.iter().position(|p| p == x) {
             return Err(EvalError::OnBoundary { facet: v });
         }
-        // The differences X - P_k, or for a point next to a vertex those of the point in the
-        // same direction at the pull distance (from that vertex, so that they keep their
-        // digits).
-        let size = |d: &Point<T, 2>| d[0].abs().max(d[1].abs()) * self.inv_scale;
-        let (nearest, m) = self
-            .vertices
-            .iter()
-            .enumerate()
-            .map(|(k, p)| (k, size(&(x - p))))
-            .fold(
-                (0, largest_finite::<T>()),
-                |b, c| if c.1 < b.1 { c } else { b },
-            );
-        let pull = pull_distance::<T>();
-        let pulled = (m < pull).then(|| (x - self.vertices[nearest]) * (pull / m));
-        let diff = |k: usize| match pulled {
-            Some(d) => d + (self.vertices[nearest] - self.vertices[k]),
-            None => x - self.vertices[k],
-        };
+        let diff = gradient_differences(&self.vertices, self.inv_scale, x);
         let scratch = workspace.duals(4 * n);
         let (offsets, rest) = scratch.split_at_mut(3 * n);
         let (offsets, _) = offsets.as_chunks_mut::<3>();
