@@ -12,6 +12,9 @@ use crate::{cast, Point, Real};
 use std::collections::HashMap;
 
 mod gradient;
+mod twofold;
+
+use twofold::Twofold;
 
 /// Mean value coordinates for a closed, consistently oriented triangle mesh (Ju, Schaefer &
 /// Warren 2005): the weights are `w_k = sum over triangles T at P_k of t_k(T)`, where, with
@@ -73,6 +76,13 @@ struct Triangle<T: Real> {
     /// Within this distance of the triangle (`tolerance::on_plane`, eight units in the last
     /// place, of its longest edge) a point is on it.
     on_triangle: T,
+    /// `(p_1 - p_0) x (p_2 - p_0)` and, for each edge, that times the edge (pointing away
+    /// from the triangle), in twice the working precision, with their lengths: the heights of
+    /// the gradients' query points ([`MeanValue3d::exact_foot`]).
+    exact_normal: [Twofold<T>; 3],
+    normal_length: T,
+    exact_outward: [[Twofold<T>; 3]; 3],
+    outward_length: [T; 3],
 }
 
 /// A quadrature rule on a triangle: barycentric coordinates of the nodes and weights summing
@@ -113,6 +123,8 @@ enum Outcome<V, T> {
 pub(crate) trait Smooth: Num<Mask = bool> {
     /// The value (without derivatives).
     fn value(self) -> Self::Scalar;
+    /// `self` with the value `v` (and the same derivatives).
+    fn with_value(self, v: Self::Scalar) -> Self;
     /// `atan(self)`.
     fn atan(self) -> Self;
     /// `atan2(self, x)`, the angle of `(x, self)`.
@@ -123,6 +135,10 @@ impl<T: Real> Smooth for T {
     #[inline(always)]
     fn value(self) -> T {
         self
+    }
+    #[inline(always)]
+    fn with_value(self, v: T) -> T {
+        v
     }
     #[inline(always)]
     fn atan(self) -> T {
@@ -287,6 +303,19 @@ impl<T: Real> MeanValue3d<T> {
                     height[k] = double_area / length[k];
                 }
                 let longest = length[0].max(length[1]).max(length[2]);
+                let side = |i: usize, j: usize| -> [Twofold<T>; 3] {
+                    std::array::from_fn(|c| Twofold::difference(p[j][c], p[i][c]))
+                };
+                let exact_normal = twofold::cross(&side(0, 1), &side(0, 2));
+                let value = |a: &[Twofold<T>; 3]| Point::<T, 3>::from(a.map(|c| c.value()));
+                let exact_outward: [[Twofold<T>; 3]; 3] = std::array::from_fn(|k| {
+                    let m = twofold::cross(&exact_normal, &side((k + 1) % 3, (k + 2) % 3));
+                    if value(&m).dot(&outward[k]) < T::zero() {
+                        m.map(|c| -c)
+                    } else {
+                        m
+                    }
+                });
                 Triangle {
                     vertices,
                     normal,
@@ -297,6 +326,10 @@ impl<T: Real> MeanValue3d<T> {
                     area: double_area / cast::<T>(2.0),
                     radius,
                     on_triangle: tolerance::on_plane::<T>() * longest,
+                    normal_length: value(&exact_normal).norm(),
+                    outward_length: exact_outward.map(|m| value(&m).norm()),
+                    exact_normal,
+                    exact_outward,
                 }
             })
             .collect();
@@ -346,11 +379,14 @@ impl<T: Real> MeanValue3d<T> {
     /// quadrature rule is used up to a 4 times smaller distance (the derivatives' integrands
     /// are one power of the distance more peaked), and a point is on a triangle only within
     /// rounding of its distance to the triangle's nearest vertex (so that the gradients stay
-    /// defined arbitrarily close to a vertex, where the values are the vertex's).
+    /// defined arbitrarily close to a vertex, where the values are the vertex's). With `exact`
+    /// (the query point, for the gradients) the heights of the closed form are taken from it
+    /// exactly ([`Self::exact_foot`]).
     fn compute<V: Smooth<Scalar = T>>(
         &self,
         diff: impl Fn(usize) -> [V; 3],
         gradients: bool,
+        exact: Option<&Point<T, 3>>,
         diffs: &mut [[V; 3]],
         dist: &mut [V],
         out: &mut [V],
@@ -396,7 +432,12 @@ impl<T: Real> MeanValue3d<T> {
                 let q2 = (centre[0] * centre[0] + centre[1] * centre[1] + centre[2] * centre[2])
                     / (t.radius * t.radius);
                 if q2 < cast::<T>(25.0) {
-                    match Self::closed_form(t, &a, &d, snap) {
+                    let foot = Self::foot(t, &a, &d);
+                    let foot = match exact {
+                        Some(x) => self.exact_foot(t, x, &d, foot),
+                        None => foot,
+                    };
+                    match Self::closed_form(t, foot, snap) {
                         Ok(c) => c,
                         Err(bary) => {
                             out.iter_mut().for_each(|o| *o = V::zero());
@@ -473,7 +514,7 @@ impl<T: Real> MeanValue3d<T> {
         acc.map(|v| v * scale)
     }
 
-    /// `t_k = h ∫_T b_k / |P - X|^4 dA` in closed form, or `Err` with the barycentric
+    /// `t_k = h ∫_T b_k / |P - X|^4 dA` in closed form from the foot ([`Self::foot`]), or `Err` with the barycentric
     /// coordinates of the foot of `X` if `X` is on the triangle (within `on_triangle` times
     /// `snap`).
     ///
@@ -488,11 +529,9 @@ impl<T: Real> MeanValue3d<T> {
     /// not dominate next to a vertex or an edge.
     fn closed_form<V: Smooth<Scalar = T>>(
         t: &Triangle<T>,
-        a: &[[V; 3]; 3],
-        d: &[V; 3],
+        (signed, delta, start): (V, [V; 3], [V; 3]),
         snap: T,
     ) -> Result<[V; 3], [T; 3]> {
-        let (signed, delta, start) = Self::foot(t, a, d);
         let h = signed.abs();
         let zero = T::zero();
         let on = t.on_triangle * snap;
@@ -569,6 +608,34 @@ impl<T: Real> MeanValue3d<T> {
                 start[k] = dot(&t.along[k], &a[j]) - V::splat(t.length[k]);
             }
         }
+        (signed, delta, start)
+    }
+
+    /// [`Self::foot`]'s signed height and distances from the edges (the derivatives kept) with
+    /// values from the exact query point `x` (in the user's units) in twice the working
+    /// precision (see [`twofold`]), so that they keep their digits however small they are.
+    fn exact_foot<V: Smooth<Scalar = T>>(
+        &self,
+        t: &Triangle<T>,
+        x: &Point<T, 3>,
+        d: &[V; 3],
+        (signed, delta, start): (V, [V; 3], [V; 3]),
+    ) -> (V, [V; 3], [V; 3]) {
+        let vertices = self.shape.vertices();
+        let from = |k: usize| -> [Twofold<T>; 3] {
+            let p = &vertices[t.vertices[k]];
+            std::array::from_fn(|c| {
+                Twofold::difference(p[c] * self.inv_scale, x[c] * self.inv_scale)
+            })
+        };
+        let height =
+            |m: &[Twofold<T>; 3], length: T, k: usize| twofold::dot(m, &from(k)).value() / length;
+        let signed = signed.with_value(height(&t.exact_normal, t.normal_length, nearest(d)));
+        let delta = std::array::from_fn(|k| {
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            let end = if d[i].value() <= d[j].value() { i } else { j };
+            delta[k].with_value(height(&t.exact_outward[k], t.outward_length[k], end))
+        });
         (signed, delta, start)
     }
 
@@ -655,7 +722,7 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
             let p = &self.shape.vertices()[k];
             std::array::from_fn(|c| p[c] - x[c])
         };
-        match self.compute(diff, false, diffs, dist, out) {
+        match self.compute(diff, false, None, diffs, dist, out) {
             Outcome::Boundary(_) => Ok(()),
             Outcome::Weights { sum, ratio } => {
                 let total = self.total(out, diffs, sum, ratio);
@@ -701,7 +768,7 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
             let p = &self.shape.vertices()[k];
             std::array::from_fn(|c| p[c] - x[c])
         };
-        match self.compute(diff, false, diffs, dist, out) {
+        match self.compute(diff, false, None, diffs, dist, out) {
             Outcome::Boundary(location) => Err(location
                 .boundary_error(|v| self.facet_of_vertex(v))
                 .unwrap_or(EvalError::Undefined)),

@@ -831,17 +831,15 @@ fn mean_value_3d_gradients_next_to_faces_edges_and_vertices() {
                 .collect()
         },
     );
-    // Next to faces as accurate as anywhere; next to edges and vertices the quotient rule loses
-    // about eps / h (a known limitation, see `classic/mvc3d/gradient.rs`), and within sqrt(eps)
-    // of a vertex the gradient is the one at sqrt(eps) along the same ray.
+    // Next to faces and edges as accurate as anywhere (measured: 1.5e-15 next to edges);
+    // next to vertices the weights of the vertex's triangles lose about eps / r (a known
+    // limitation, see `classic/mvc3d/gradient.rs`), and within sqrt(eps) of a vertex the
+    // gradient is the one at sqrt(eps) along the same ray.
     for &(h, g, id, _) in &faces {
         assert!(g <= 1e-12 && id <= 1e-13, "faces at {h:e}: {g:e} {id:e}");
     }
     for &(h, g, id, _) in &edges {
-        assert!(
-            g <= 1e-15 / h && id <= 1e-15 / h,
-            "edges at {h:e}: {g:e} {id:e}"
-        );
+        assert!(g <= 1e-14 && id <= 1e-14, "edges at {h:e}: {g:e} {id:e}");
     }
     for &(h, g, id, _) in &vertices {
         let bound = (1e-14 / h).min(3e-7);
@@ -859,6 +857,42 @@ fn mean_value_3d_gradients_next_to_faces_edges_and_vertices() {
             );
         }
     }
+}
+
+/// Next to the mesh's edges, at every distance from `1e-3` down to `1e-14`, at several places
+/// along each edge (at least 5% of it from its ends: nearer, the vertices' `eps / r` shows,
+/// `1e-14` at `1e-2` from one) and on every side of it (over either triangle, and off both): against the
+/// reference at every distance (dual numbers over double-double; against 90-digit central
+/// differences of the same formula it agrees to `3e-17` at these points, `1e-14` from an edge
+/// included), the identities to `1e-14`, the values those of `evaluate`.
+#[test]
+fn mean_value_3d_gradients_next_to_edges_down_to_1e_14() {
+    let mut worst = Worst::default();
+    for (v, f) in meshes() {
+        let c = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
+        for t in f.iter().take(10) {
+            let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
+            for along in [0.5, 0.75, 0.95] {
+                let on = v[t[0]] * along + v[t[1]] * (1.0 - along);
+                let inward = (v[t[2]] - on).normalize();
+                for h in [1e-3, 1e-6, 1e-9, 1e-12, 1e-14] {
+                    for side in [
+                        normal + inward * 0.1,
+                        normal - inward,
+                        -normal * 0.3 + inward,
+                    ] {
+                        let x = on + side.normalize() * h;
+                        let (_, reference) = mvc3d_reference(&v, &f, &x);
+                        worst.check_with(&c, &v, &x, &reference, 1e-14, 1e-14);
+                    }
+                }
+            }
+        }
+    }
+    eprintln!(
+        "MeanValue3d next to edges (1e-3 to 1e-14): gradients {:.1e}, identities {:.1e}",
+        worst.reference, worst.identities
+    );
 }
 
 #[test]

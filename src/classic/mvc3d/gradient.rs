@@ -5,14 +5,26 @@
 //! gradient as minus the sum of the others (next to a vertex its weight's gradient is `1 / r`
 //! times larger than the result, the others' terms are of the size of their results).
 //!
-//! Next to a triangle's inside the weights of its vertices grow like `1 / h` and the quotient
-//! rule would lose `1 / h` of the digits: there the coordinates come from linear precision
-//! ([`MeanValue3d::face_gradients`]), accurate at any distance. Next to an edge of the mesh and
-//! next to a vertex the quotient rule still loses about `eps / h` (measured: `2.4e-16 / h` from
-//! an edge, `5e-16 / r` from a vertex); closer to a vertex than `sqrt(eps)` (see [`pull`]) the
-//! gradient is that of the point in the same direction at that distance, so it stays within
-//! about `sqrt(eps)` there. On a triangle or at a vertex:
-//! [`EvalError::OnBoundary`] with the triangle.
+//! Next to the mesh, two things would lose digits, and are avoided:
+//! - The heights of `X` over the triangles' planes and the edges' lines (of size `h`) come from
+//!   differences `P - X` and unit normals rounded to `eps` of the mesh's size: the values do not
+//!   mind, but the gradients vary on the scale `h` and would lose `eps / h` (the triangles at an
+//!   edge: measured `2e-17 / h` in their weights). The gradients take them from `X` exactly, in
+//!   twice the working precision ([`MeanValue3d::exact_foot`]).
+//! - Next to a triangle's inside or an edge, the weights of its vertices grow like `1 / h`
+//!   (`1 / r` next to a vertex) and the quotient rule would lose `1 / h` of the digits (`2.4e-4`
+//!   at `1e-12` from an edge): there the coordinates come from linear precision, in one form
+//!   for the three ([`linear_precision_gradients`]), whose numerators and denominators are of
+//!   the size of the coordinates.
+//!
+//! Measured against dual numbers over double-double of Ju, Schaefer and Warren's formula (itself
+//! checked against 90-digit central differences): `1e-15` of `max(1, |gradient|)` from `1e-3`
+//! down to `1e-14` from the triangles and the edges. Next to a vertex the weights of its
+//! triangles still lose about `eps / r` (measured: `1e-16 / r` in the closed form's values and
+//! gradients there, `3e-12` at `1e-3`, `3e-9` at `1e-6`); closer than `sqrt(eps)` (see [`pull`])
+//! the gradient is that of the point in the same direction at that distance, so it stays within
+//! about `sqrt(eps)` there. On a triangle or at a vertex: [`EvalError::OnBoundary`] with the
+//! triangle.
 
 use super::{dot, MeanValue3d, Outcome, Smooth};
 use crate::classic::quotient_gradients;
@@ -28,6 +40,11 @@ impl<T: Real, const N: usize> Smooth for Dual<T, N> {
     #[inline(always)]
     fn value(self) -> T {
         self.v
+    }
+
+    #[inline(always)]
+    fn with_value(self, v: T) -> Self {
+        Dual::new(v, self.g)
     }
 
     #[inline(always)]
@@ -54,9 +71,8 @@ impl<T: Real, const N: usize> Smooth for Dual<T, N> {
 }
 
 /// The distance (in units of the mesh's size) within which the gradient is that of the point
-/// in the same direction at this distance: `sqrt(eps)`. Next to a vertex the quotient rule
-/// still loses about `eps / r` here (measured: `5e-16 / r`; the weights of the vertex's
-/// neighbours carry it), while the gradient changes by about `r` along the ray: so the
+/// in the same direction at this distance: `sqrt(eps)`. Next to a vertex the gradients still
+/// lose about `eps / r` here (the weights of the vertex's triangles carry it), while the gradient changes by about `r` along the ray: so the
 /// gradient is within about `sqrt(eps)` of the true one at any distance, rather than losing
 /// every digit below `eps`.
 fn pull<T: Real>() -> T {
@@ -108,7 +124,8 @@ impl<T: Real> MeanValue3d<T> {
                 None => std::array::from_fn(|c| Dual::splat(p[c]) - Dual::variable(x[c], c)),
             }
         };
-        match self.compute(diff, true, diffs, dist, weights) {
+        let exact = pulled.is_none().then_some(x);
+        match self.compute(diff, true, exact, diffs, dist, weights) {
             Outcome::Boundary(Location::Facet(facet)) => Err(EvalError::OnBoundary { facet }),
             Outcome::Boundary(Location::Vertex(v)) => Err(EvalError::OnBoundary {
                 facet: self.facet_of_vertex(v),
@@ -116,7 +133,8 @@ impl<T: Real> MeanValue3d<T> {
             Outcome::Boundary(Location::Off) => Err(EvalError::Undefined),
             Outcome::OutOfRange => Err(EvalError::OutOfRange),
             Outcome::Weights { sum, ratio } => {
-                if ratio == T::one() && self.face_gradients(diffs, dist, weights, gradients) {
+                if ratio == T::one() && self.near_gradients(exact, diffs, dist, weights, gradients)
+                {
                     return Ok(());
                 }
                 let total = self.total(weights, diffs, sum, ratio);
@@ -132,67 +150,187 @@ impl<T: Real> MeanValue3d<T> {
         }
     }
 
-    /// The gradients next to the inside of a triangle `T` (closer to its plane than to its
-    /// edges, within its radius), where the weights of its three vertices grow like `1 / h` and the quotient rule
-    /// would lose `1 / h` of the digits. Linear precision, `sum_k w_k (P_k - X) = 0`, gives
-    /// them from the others' (`R`, at a distance from `X`): with `Q = sum_{j in R} w_j (P_j -
-    /// X)`, `s = n . (P - X)` the signed height and `b_k`, `nu_k`, `H_k` the barycentric
-    /// coordinates of the foot, the outward edge normals and the heights of `T`,
-    ///
-    /// ```text
-    /// w_k = (-(Q . n) b_k + s (nu_k . Q) / H_k) / s        (k in T)
-    /// lambda_k = s w_k / (-(Q . n) + s sum_{j in R} w_j)   (every k)
-    /// ```
-    ///
-    /// whose numerators and denominator are of the size of the coordinates, with gradients of
-    /// the size of theirs. `false` (nothing written) if no triangle is that near.
-    fn face_gradients(
+    /// The gradients next to a triangle's inside, an edge or a vertex of the mesh (whichever
+    /// is nearest, within a triangle's radius), from linear precision
+    /// ([`linear_precision_gradients`]); `false` (nothing written) if none is that near.
+    fn near_gradients(
         &self,
+        x: Option<&Point<T, 3>>,
         diffs: &[[Dual<T, 3>; 3]],
         dist: &[Dual<T, 3>],
-        weights: &mut [Dual<T, 3>],
+        weights: &[Dual<T, 3>],
         gradients: &mut [T],
     ) -> bool {
-        let mut best: Option<(usize, T)> = None;
-        for (ti, t) in self.triangles.iter().enumerate() {
-            let a = t.vertices.map(|v| diffs[v]);
-            let d = t.vertices.map(|v| dist[v]);
-            let (signed, delta, _) = Self::foot(t, &a, &d);
-            let h = signed.v.abs();
-            let inside = delta.iter().fold(largest_finite::<T>(), |m, e| m.min(e.v));
-            if h <= t.radius && h < inside && best.is_none_or(|(_, b)| h < b) {
-                best = Some((ti, h));
+        // The nearest: (distance, triangle, what: 3 the inside, k < 3 edge k).
+        let mut best: Option<(T, usize, usize)> = None;
+        let mut consider = |h: T, ti: usize, what: usize| {
+            if best.is_none_or(|(b, _, _)| h < b) {
+                best = Some((h, ti, what));
             }
-        }
-        let Some((ti, _)) = best else {
-            return false;
         };
-        let t = &self.triangles[ti];
-        let a = t.vertices.map(|v| diffs[v]);
-        let d = t.vertices.map(|v| dist[v]);
-        let (signed, delta, _) = Self::foot(t, &a, &d);
-        let mut q = [Dual::zero(); 3];
-        let mut rest = Dual::zero();
-        for (j, (w, a)) in weights.iter().zip(diffs).enumerate() {
-            if t.vertices.contains(&j) {
+        for (ti, t) in self.triangles.iter().enumerate() {
+            let near = t.vertices[super::nearest(&t.vertices.map(|v| dist[v]))];
+            if dot(&t.normal, &diffs[near]).v.abs() > t.radius {
+                // (Farther from its plane than its radius: from its inside and edges too.)
                 continue;
             }
-            for c in 0..3 {
-                q[c] = q[c] + *w * a[c];
+            let foot = self.foot_at(t, x, diffs, dist);
+            let (signed, delta, start) = (foot.0.v, foot.1.map(|e| e.v), foot.2.map(|e| e.v));
+            let h = signed.abs();
+            let inside = delta.iter().fold(largest_finite::<T>(), |m, &e| m.min(e));
+            if h <= t.radius && h < inside {
+                consider(h, ti, 3);
             }
-            rest = rest + *w;
-        }
-        let qn = -dot(&t.normal, &q);
-        for (j, w) in weights.iter_mut().enumerate() {
-            *w = match t.vertices.iter().position(|&v| v == j) {
-                Some(k) => {
-                    qn * delta[k].scale(T::one() / t.height[k])
-                        + signed * dot(&t.outward[k], &q).scale(T::one() / t.height[k])
+            for k in 0..3 {
+                let rho = Num::hypot(signed, delta[k]);
+                if rho <= t.radius && start[k] < T::zero() && start[k] > -t.length[k] {
+                    consider(rho, ti, k);
                 }
-                None => signed * *w,
-            };
+            }
         }
-        let total = qn + signed * rest;
-        total.v != T::zero() && quotient_gradients(weights, total, gradients)
+        let (v, r) = dist
+            .iter()
+            .enumerate()
+            .fold((0, largest_finite::<T>()), |b, (k, d)| {
+                if d.v < b.1 {
+                    (k, d.v)
+                } else {
+                    b
+                }
+            });
+        let reach = self
+            .triangles
+            .iter()
+            .filter(|t| t.vertices.contains(&v))
+            .fold(T::zero(), |m, t| m.max(t.radius));
+        let one = Dual::<T, 3>::splat(T::one());
+        let constant =
+            |p: &Point<T, 3>| -> [Dual<T, 3>; 3] { std::array::from_fn(|c| Dual::splat(p[c])) };
+        match best {
+            Some((h, ti, what)) if h < r || r > reach => {
+                let t = &self.triangles[ti];
+                let (signed, delta, _) = self.foot_at(t, x, diffs, dist);
+                if what == 3 {
+                    // The inside: b_k = delta_k / H_k, and sum_k b_k (P_k - f) = 0 with
+                    // (P_k - f) . nu_j / H_j the change of b_j, so mu_k = Q . nu_k / H_k.
+                    let dominant: [(usize, Dual<T, 3>, Point<T, 3>); 3] =
+                        std::array::from_fn(|k| {
+                            let inv = T::one() / t.height[k];
+                            (t.vertices[k], delta[k].scale(inv), t.outward[k] * inv)
+                        });
+                    linear_precision_gradients(
+                        &dominant,
+                        &constant(&t.normal),
+                        signed,
+                        weights,
+                        diffs,
+                        gradients,
+                    )
+                } else {
+                    // Edge `what` from P_i to P_j: the foot f = l_i P_i + l_j P_j with l_i =
+                    // (P_j - X) . u / L, and mu_i = -mu_j = Q . u / L; f - X = s n + delta nu.
+                    let k = what;
+                    let (i, j) = (t.vertices[(k + 1) % 3], t.vertices[(k + 2) % 3]);
+                    let inv = T::one() / t.length[k];
+                    let u = &t.along[k];
+                    let dominant = [
+                        (i, dot(u, &diffs[j]).scale(inv), u * inv),
+                        (j, -dot(u, &diffs[i]).scale(inv), u * -inv),
+                    ];
+                    let offset: [Dual<T, 3>; 3] = std::array::from_fn(|c| {
+                        signed.scale(t.normal[c]) + delta[k].scale(t.outward[k][c])
+                    });
+                    let square = signed * signed + delta[k] * delta[k];
+                    linear_precision_gradients(
+                        &dominant, &offset, square, weights, diffs, gradients,
+                    )
+                }
+            }
+            _ if r <= reach => {
+                let dominant = [(v, one, Point::<T, 3>::zeros())];
+                linear_precision_gradients(
+                    &dominant,
+                    &diffs[v],
+                    dist[v] * dist[v],
+                    weights,
+                    diffs,
+                    gradients,
+                )
+            }
+            _ => false,
+        }
     }
+
+    /// [`Self::foot`], exactly from `x` if given ([`Self::exact_foot`]).
+    fn foot_at(
+        &self,
+        t: &super::Triangle<T>,
+        x: Option<&Point<T, 3>>,
+        diffs: &[[Dual<T, 3>; 3]],
+        dist: &[Dual<T, 3>],
+    ) -> (Dual<T, 3>, [Dual<T, 3>; 3], [Dual<T, 3>; 3]) {
+        let a = t.vertices.map(|v| diffs[v]);
+        let d = t.vertices.map(|v| dist[v]);
+        let foot = Self::foot(t, &a, &d);
+        match x {
+            Some(x) => self.exact_foot(t, x, &d, foot),
+            None => foot,
+        }
+    }
+}
+
+/// The gradients from linear precision next to a face, an edge or a vertex `D` of the mesh,
+/// whose weights grow like `1 / h` (`h` the distance) and would make the quotient rule lose
+/// `1 / h` of the digits. With `f` the foot of `X` on `D`'s span, `l_k` its barycentric
+/// coordinates there and `Q = sum_{j not in D} w_j (P_j - X)`, linear precision `sum_k w_k
+/// (P_k - X) = 0` splits in the part normal to the span, `sum_{k in D} w_k = -Q . (f - X) /
+/// |f - X|^2`, and the part along it, `w_k = l_k sum_{k in D} w_k + mu_k` with `sum mu_k = 0`,
+/// `sum mu_k P_k = -Q` along the span (`mu_k = m_k . Q`). So, with `W` the sum of the weights and
+/// `R = sum_{j not in D} w_j`,
+///
+/// ```text
+/// lambda_k = l_k + c (mu_k - l_k R) / (c W)   (k in D),    lambda_j = c w_j / (c W)
+/// c W = -Q . o + c R,   o = c (f - X) / |f - X|^2
+/// ```
+///
+/// (`c` the signed height and `o` the unit normal next to a face, `c = |f - X|^2`, `o = f - X`
+/// next to an edge or a vertex), where every numerator and denominator is of the size of the
+/// coordinates and `l_k` is affine in `X`: nothing cancels. `dominant`: `(k, l_k, m_k)`.
+fn linear_precision_gradients<T: Real>(
+    dominant: &[(usize, Dual<T, 3>, Point<T, 3>)],
+    offset: &[Dual<T, 3>; 3],
+    c: Dual<T, 3>,
+    weights: &[Dual<T, 3>],
+    diffs: &[[Dual<T, 3>; 3]],
+    gradients: &mut [T],
+) -> bool {
+    let mut q = [Dual::zero(); 3];
+    let mut rest = Dual::zero();
+    for (j, (w, a)) in weights.iter().zip(diffs).enumerate() {
+        if dominant.iter().any(|d| d.0 == j) {
+            continue;
+        }
+        for k in 0..3 {
+            q[k] = q[k] + *w * a[k];
+        }
+        rest = rest + *w;
+    }
+    let total = c * rest - (q[0] * offset[0] + q[1] * offset[1] + q[2] * offset[2]);
+    if total.v == T::zero() || !total.v.is_finite() {
+        return false;
+    }
+    let mut ok = true;
+    for (j, (w, row)) in weights
+        .iter()
+        .zip(gradients.chunks_exact_mut(3))
+        .enumerate()
+    {
+        let lambda = match dominant.iter().find(|d| d.0 == j) {
+            Some((_, l, m)) => *l + c * (dot(m, &q) - *l * rest) / total,
+            None => c * *w / total,
+        };
+        row.copy_from_slice(&lambda.g);
+        ok &= lambda.g.iter().all(|g| g.is_finite());
+    }
+    ok
 }
