@@ -106,6 +106,10 @@ struct Rules<T> {
 /// rescaled and every triangle uses Radon's rule.
 const RESCALE_BEYOND: f64 = 1048576.0; // 2^20
 
+/// Where the foot of `X` is in a triangle's plane ([`MeanValue3d::foot`]): the signed height,
+/// the distances from the edges, and the positions of both ends of each edge from it.
+type Foot<V> = (V, [V; 3], [V; 3], [V; 3]);
+
 /// What [`MeanValue3d::compute`] found (weights `V`: scalars or duals).
 enum Outcome<V, T> {
     /// `out` holds the coordinates of a point at a vertex or on a triangle.
@@ -433,9 +437,10 @@ impl<T: Real> MeanValue3d<T> {
                     / (t.radius * t.radius);
                 if q2 < cast::<T>(25.0) {
                     let foot = Self::foot(t, &a, &d);
-                    let foot = match exact {
-                        Some(x) => self.exact_foot(t, x, &d, foot),
-                        None => foot,
+                    let foot = if gradients {
+                        self.exact_foot(t, exact, &a, &d, foot)
+                    } else {
+                        foot
                     };
                     match Self::closed_form(t, foot, snap) {
                         Ok(c) => c,
@@ -529,7 +534,7 @@ impl<T: Real> MeanValue3d<T> {
     /// not dominate next to a vertex or an edge.
     fn closed_form<V: Smooth<Scalar = T>>(
         t: &Triangle<T>,
-        (signed, delta, start): (V, [V; 3], [V; 3]),
+        (signed, delta, start, end): Foot<V>,
         snap: T,
     ) -> Result<[V; 3], [T; 3]> {
         let h = signed.abs();
@@ -546,7 +551,7 @@ impl<T: Real> MeanValue3d<T> {
         let j: [V; 3] = std::array::from_fn(|k| {
             let dist = delta[k].hypot(h);
             let (len, s1) = (V::splat(t.length[k]), start[k]);
-            let den = dist * dist + s1 * (s1 + len);
+            let den = dist * dist + s1 * end[k];
             if den.value() > zero {
                 atan_ratio(dist * len / den) * len / den
             } else {
@@ -561,8 +566,7 @@ impl<T: Real> MeanValue3d<T> {
                 if delta[k].value() == zero {
                     continue;
                 }
-                let (len, s1) = (V::splat(t.length[k]), start[k]);
-                let s2 = s1 + len;
+                let (len, s1, s2) = (V::splat(t.length[k]), start[k], end[k]);
                 let a = delta[k].abs();
                 let b = a.hypot(h);
                 let ab = a * b;
@@ -590,11 +594,7 @@ impl<T: Real> MeanValue3d<T> {
     /// the distances `delta_k` of `f` from the edges (positive inside) and the positions
     /// `start_k` of `f` along them from their first vertex (negated), each from the vertex (or
     /// the end of the edge) nearest to `X`, so that they keep their digits next to it.
-    fn foot<V: Smooth<Scalar = T>>(
-        t: &Triangle<T>,
-        a: &[[V; 3]; 3],
-        d: &[V; 3],
-    ) -> (V, [V; 3], [V; 3]) {
+    fn foot<V: Smooth<Scalar = T>>(t: &Triangle<T>, a: &[[V; 3]; 3], d: &[V; 3]) -> Foot<V> {
         let signed = dot(&t.normal, &a[nearest(d)]);
         let mut delta = [V::zero(); 3];
         let mut start = [V::zero(); 3];
@@ -608,19 +608,29 @@ impl<T: Real> MeanValue3d<T> {
                 start[k] = dot(&t.along[k], &a[j]) - V::splat(t.length[k]);
             }
         }
-        (signed, delta, start)
+        let end = std::array::from_fn(|k| start[k] + V::splat(t.length[k]));
+        (signed, delta, start, end)
     }
 
-    /// [`Self::foot`]'s signed height and distances from the edges (the derivatives kept) with
-    /// values from the exact query point `x` (in the user's units) in twice the working
-    /// precision (see [`twofold`]), so that they keep their digits however small they are.
+    /// [`Self::foot`] for the gradients: the positions of both ends of each edge from their own
+    /// differences (`P_i - X` and `P_j - X`: next to a vertex, the one from the far end minus
+    /// the edge's length would keep only an absolute accuracy of `eps`), and, given the exact
+    /// query point `x` (in the user's units), the signed height and the distances from the
+    /// edges from it in twice the working precision (see [`twofold`]), so that they keep their
+    /// digits however small they are (the derivatives kept).
     fn exact_foot<V: Smooth<Scalar = T>>(
         &self,
         t: &Triangle<T>,
-        x: &Point<T, 3>,
+        x: Option<&Point<T, 3>>,
+        a: &[[V; 3]; 3],
         d: &[V; 3],
-        (signed, delta, start): (V, [V; 3], [V; 3]),
-    ) -> (V, [V; 3], [V; 3]) {
+        (signed, delta, _, _): Foot<V>,
+    ) -> Foot<V> {
+        let start = std::array::from_fn(|k| dot(&t.along[k], &a[(k + 1) % 3]));
+        let end = std::array::from_fn(|k| dot(&t.along[k], &a[(k + 2) % 3]));
+        let Some(x) = x else {
+            return (signed, delta, start, end);
+        };
         let vertices = self.shape.vertices();
         let from = |k: usize| -> [Twofold<T>; 3] {
             let p = &vertices[t.vertices[k]];
@@ -636,7 +646,7 @@ impl<T: Real> MeanValue3d<T> {
             let end = if d[i].value() <= d[j].value() { i } else { j };
             delta[k].with_value(height(&t.exact_outward[k], t.outward_length[k], end))
         });
-        (signed, delta, start)
+        (signed, delta, start, end)
     }
 
     /// `W`, from `sum_k w_k` or from `sum_k w_k (P_k - c).u / |X - c|`, whichever cancels less

@@ -831,10 +831,9 @@ fn mean_value_3d_gradients_next_to_faces_edges_and_vertices() {
                 .collect()
         },
     );
-    // Next to faces and edges as accurate as anywhere (measured: 1.5e-15 next to edges);
-    // next to vertices the weights of the vertex's triangles lose about eps / r (a known
-    // limitation, see `classic/mvc3d/gradient.rs`), and within sqrt(eps) of a vertex the
-    // gradient is the one at sqrt(eps) along the same ray.
+    // Next to faces and edges as accurate as anywhere (measured: 1.8e-15 next to edges), next
+    // to vertices to 1e-13 (measured 9.7e-14; identities 1.1e-14), also within 1e-62 of a
+    // vertex, where the gradient is the one at 1e-62 along the same ray.
     for &(h, g, id, _) in &faces {
         assert!(g <= 1e-12 && id <= 1e-13, "faces at {h:e}: {g:e} {id:e}");
     }
@@ -842,8 +841,7 @@ fn mean_value_3d_gradients_next_to_faces_edges_and_vertices() {
         assert!(g <= 1e-14 && id <= 1e-14, "edges at {h:e}: {g:e} {id:e}");
     }
     for &(h, g, id, _) in &vertices {
-        let bound = (1e-14 / h).min(3e-7);
-        assert!(g <= bound && id <= bound, "vertices at {h:e}: {g:e} {id:e}");
+        assert!(g <= 3e-13 && id <= 3e-14, "vertices at {h:e}: {g:e} {id:e}");
     }
     for (name, rows) in [
         ("faces", &faces),
@@ -860,8 +858,8 @@ fn mean_value_3d_gradients_next_to_faces_edges_and_vertices() {
 }
 
 /// Next to the mesh's edges, at every distance from `1e-3` down to `1e-14`, at several places
-/// along each edge (at least 5% of it from its ends: nearer, the vertices' `eps / r` shows,
-/// `1e-14` at `1e-2` from one) and on every side of it (over either triangle, and off both): against the
+/// along each edge (at least 5% of it from its ends: nearer, the vertices' `1e-13` shows) and
+/// on every side of it (over either triangle, and off both): against the
 /// reference at every distance (dual numbers over double-double; against 90-digit central
 /// differences of the same formula it agrees to `3e-17` at these points, `1e-14` from an edge
 /// included), the identities to `1e-14`, the values those of `evaluate`.

@@ -5,28 +5,31 @@
 //! gradient as minus the sum of the others (next to a vertex its weight's gradient is `1 / r`
 //! times larger than the result, the others' terms are of the size of their results).
 //!
-//! Next to the mesh, two things would lose digits, and are avoided:
+//! Next to the mesh, three things would lose digits, and are avoided:
 //! - The heights of `X` over the triangles' planes and the edges' lines (of size `h`) come from
 //!   differences `P - X` and unit normals rounded to `eps` of the mesh's size: the values do not
 //!   mind, but the gradients vary on the scale `h` and would lose `eps / h` (the triangles at an
 //!   edge: measured `2e-17 / h` in their weights). The gradients take them from `X` exactly, in
 //!   twice the working precision ([`MeanValue3d::exact_foot`]).
-//! - Next to a triangle's inside or an edge, the weights of its vertices grow like `1 / h`
-//!   (`1 / r` next to a vertex) and the quotient rule would lose `1 / h` of the digits (`2.4e-4`
-//!   at `1e-12` from an edge): there the coordinates come from linear precision, in one form
-//!   for the three ([`linear_precision_gradients`]), whose numerators and denominators are of
-//!   the size of the coordinates.
+//! - The position of an edge's far end from the foot, as the near end's minus the edge's length,
+//!   keeps an absolute accuracy of `eps` only: next to a vertex the closed form's weights of its
+//!   triangles lost `1e-16 / r` that way. The gradients take both ends from their own
+//!   differences.
+//! - Next to a triangle's inside, an edge or a vertex, the weights of its vertices grow like
+//!   `1 / h` and the quotient rule would lose `1 / h` of the digits (`2.4e-4` at `1e-12` from an
+//!   edge): there the coordinates come from linear precision, in one form for the three
+//!   ([`linear_precision_gradients`]), whose numerators and denominators are of the size of the
+//!   coordinates.
 //!
 //! Measured against dual numbers over double-double of Ju, Schaefer and Warren's formula (itself
-//! checked against 90-digit central differences): `1e-15` of `max(1, |gradient|)` from `1e-3`
-//! down to `1e-14` from the triangles and the edges. Next to a vertex the weights of its
-//! triangles still lose about `eps / r` (measured: `1e-16 / r` in the closed form's values and
-//! gradients there, `3e-12` at `1e-3`, `3e-9` at `1e-6`); closer than `sqrt(eps)` (see [`pull`])
-//! the gradient is that of the point in the same direction at that distance, so it stays within
-//! about `sqrt(eps)` there. On a triangle or at a vertex: [`EvalError::OnBoundary`] with the
-//! triangle.
+//! checked against 90-digit central differences): `1.8e-15` of `max(1, |gradient|)` from `1e-3`
+//! down to `1e-14` from the triangles and the edges, `1e-13` from `1e-3` to `1e-12` from the
+//! vertices (the identities to `1.1e-14` down to `1e-300`). Closer to a vertex than [`pull`]
+//! (`2e-62`) the gradient is that of the point in the same direction at that distance. On a
+//! triangle or at a vertex: [`EvalError::OnBoundary`] with the triangle.
 
 use super::{dot, MeanValue3d, Outcome, Smooth};
+use crate::cast;
 use crate::classic::quotient_gradients;
 use crate::coordinates::{check_gradient_query, Workspace};
 use crate::dual::Dual;
@@ -71,12 +74,13 @@ impl<T: Real, const N: usize> Smooth for Dual<T, N> {
 }
 
 /// The distance (in units of the mesh's size) within which the gradient is that of the point
-/// in the same direction at this distance: `sqrt(eps)`. Next to a vertex the gradients still
-/// lose about `eps / r` here (the weights of the vertex's triangles carry it), while the gradient changes by about `r` along the ray: so the
-/// gradient is within about `sqrt(eps)` of the true one at any distance, rather than losing
-/// every digit below `eps`.
+/// in the same direction at this distance: the fifth root of the smallest normal number
+/// (`2e-62` in `f64`, `2e-8` in `f32`), so that no fourth power of a distance underflows (the
+/// closed form divides by cubes of the distances, their derivatives by fourth powers). Next to
+/// a vertex the gradient depends on the direction and changes by about the distance along the
+/// ray, so the two differ by about this.
 fn pull<T: Real>() -> T {
-    T::default_epsilon().sqrt()
+    (T::one() / largest_finite::<T>()).powf(cast::<T>(0.2))
 }
 
 impl<T: Real> MeanValue3d<T> {
@@ -209,7 +213,7 @@ impl<T: Real> MeanValue3d<T> {
         match best {
             Some((h, ti, what)) if h < r || r > reach => {
                 let t = &self.triangles[ti];
-                let (signed, delta, _) = self.foot_at(t, x, diffs, dist);
+                let (signed, delta, _, _) = self.foot_at(t, x, diffs, dist);
                 if what == 3 {
                     // The inside: b_k = delta_k / H_k, and sum_k b_k (P_k - f) = 0 with
                     // (P_k - f) . nu_j / H_j the change of b_j, so mu_k = Q . nu_k / H_k.
@@ -261,21 +265,17 @@ impl<T: Real> MeanValue3d<T> {
         }
     }
 
-    /// [`Self::foot`], exactly from `x` if given ([`Self::exact_foot`]).
+    /// [`Self::foot`] for the gradients ([`Self::exact_foot`]).
     fn foot_at(
         &self,
         t: &super::Triangle<T>,
         x: Option<&Point<T, 3>>,
         diffs: &[[Dual<T, 3>; 3]],
         dist: &[Dual<T, 3>],
-    ) -> (Dual<T, 3>, [Dual<T, 3>; 3], [Dual<T, 3>; 3]) {
+    ) -> super::Foot<Dual<T, 3>> {
         let a = t.vertices.map(|v| diffs[v]);
         let d = t.vertices.map(|v| dist[v]);
-        let foot = Self::foot(t, &a, &d);
-        match x {
-            Some(x) => self.exact_foot(t, x, &d, foot),
-            None => foot,
-        }
+        self.exact_foot(t, x, &a, &d, Self::foot(t, &a, &d))
     }
 }
 
