@@ -226,6 +226,37 @@ fn gradient_batches_equal_single_points_bit_for_bit() {
     batches_equal_single_points(&YanSchaefer::new(sphere, 2.0, custom).unwrap(), &points3);
 }
 
+/// The closed-polygon block kernel (two fused sweeps) against one point at a time, for every
+/// corner weight it compiles (beta 1 and 2, c = r^alpha with alpha 0, 1, 2), on polygons of 3
+/// to 130 vertices, with points next to segments and vertices among them (lanes handed back).
+#[test]
+fn ring_gradient_batches_equal_single_points_bit_for_bit() {
+    let mut rng = Rng(2026);
+    for n in [3, 4, 5, 8, 37, 130] {
+        let polygon = if n % 2 == 0 {
+            gbc::shapes::star_polygon(n, 1.0, 0.6)
+        } else {
+            gbc::shapes::regular_polygon(n, 1.0)
+        };
+        let shape = ControlShape::polygon(polygon.clone()).unwrap();
+        let mut points: Vec<Point<f64, 2>> = (0..41).map(|_| rng.point::<2>(1.3)).collect();
+        let (p, q) = (polygon[0], polygon[1]);
+        for h in [1e-3, 1e-8, 1e-14] {
+            let normal = Point::from([q[1] - p[1], p[0] - q[0]]).normalize();
+            points.push((p + q) * 0.5 + normal * h);
+            points.push(q + Point::from([h, -h]));
+        }
+        for beta in [1.0, 2.0] {
+            for alpha in [None, Some(1.0), Some(2.0)] {
+                batches_equal_single_points(
+                    &YanSchaefer::new(shape.clone(), beta, weighting(alpha)).unwrap(),
+                    &points,
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn binding_jacobians_of_affine_motions_are_their_matrices() {
     use gbc::Binding;

@@ -7,14 +7,14 @@
 //! those of the value path, bit for bit. A point on a segment, or out of the fast path's
 //! range, is left to the generic path's gradients.
 
-use super::super::formulas::{CornerWeight, WithCornerWeight};
+use super::super::formulas::{corner, CornerTerms, CornerWeight, Offset, WithCornerWeight};
 use super::super::gradient::near_a_vertex;
 use super::super::Offsets;
-use super::{sum_in_fours, vertex_sums, Ring};
+use super::{sum_in_fours, vertex_sums, Ring, View};
 use crate::dual::Dual;
 use crate::kernel::{self, GradientKernel};
-use crate::lanes::{Lanes, ALL_LANES, LANES};
-use crate::num::Num;
+use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
+use crate::num::{Mask, Num};
 use crate::{Point, Real};
 
 impl<T: Real> Ring<T> {
@@ -201,12 +201,12 @@ impl<T: Real, const N: usize> WithCornerWeight<T> for OnePoint<'_, T, N> {
     }
 }
 
-/// The closed-polygon gradients for [`LANES`] points at once: the one-point gradient pass with
-/// lanes (so every row equals the one-point result bit for bit); the lanes it cannot take are
-/// handed back.
+/// The closed-polygon gradients for [`LANES`] points at once: the one-point gradient pass's
+/// formulas in two fused sweeps over the vertices (see [`Sweeps`]), so every row equals the
+/// one-point result bit for bit; the lanes it cannot take are handed back.
 impl<T: Real, const N: usize> GradientKernel<T, N> for Ring<T> {
     fn gradient_scratch_len(&self) -> usize {
-        self.scratch_len()
+        3 * self.n
     }
 
     #[inline(always)]
@@ -224,7 +224,7 @@ impl<T: Real, const N: usize> GradientKernel<T, N> for Ring<T> {
                 redo |= 1 << i;
             }
         }
-        if N != 2 || redo == ALL_LANES || scratch.len() != self.scratch_len() {
+        if N != 2 || redo == ALL_LANES || n < 3 || scratch.len() != 3 * n {
             return ALL_LANES;
         }
         let (xs, ys, beyond) = self.params.scaled_lanes(x);
@@ -252,6 +252,148 @@ struct Block<'a, T, const N: usize> {
     redo: u32,
 }
 
+/// The gradient pass of [`Ring::gradient_pass`] for a block, fused into two sweeps over the
+/// vertices whose intermediate values live in registers, carried from one vertex to the next
+/// (as in the value kernel, `ring/block.rs`): the first computes the offsets, the segments'
+/// `1 / d` and `A2` and the corner weights with their raw gradients (kept: the weights, the
+/// `A2`, and the terms of the centring's sum), the second the centred corner terms and the
+/// vertices' sums. Every quantity is computed by the same formula, in the same order, as in the
+/// one-point passes, and the sums over all corners go through [`sum_in_fours`] as there.
+struct Sweeps<'a, T: Real, const N: usize> {
+    v: View<'a, T>,
+    xs: Dual<Lanes<T>, N>,
+    ys: Dual<Lanes<T>, N>,
+    weight: CornerWeight<T>,
+    tau: T,
+}
+
+impl<T: Real, const N: usize> Sweeps<'_, T, N> {
+    /// `X - P_k` and its length.
+    #[inline(always)]
+    fn offset(&self, k: usize) -> Offset<Dual<Lanes<T>, N>> {
+        self.v.offset(self.xs, self.ys, k)
+    }
+
+    /// The first sweep: corner `k`'s weight into `weights[k]`, segment `k`'s `A2` into
+    /// `area2[k]` and `omega_k m sin(phi) Vol(S)` into `to_w[k]`; returns the lanes on a
+    /// segment or within [`crate::tolerance::gradient_near`] of a vertex.
+    #[inline(always)]
+    fn weights(
+        &self,
+        weights: &mut [Dual<Lanes<T>, N>],
+        area2: &mut [Dual<Lanes<T>, N>],
+        to_w: &mut [Dual<Lanes<T>, N>],
+    ) -> LaneMask {
+        let n = self.v.len();
+        let near = Lanes::splat(crate::tolerance::gradient_near::<T>());
+        let (weights, area2, to_w) = (&mut weights[..n], &mut area2[..n], &mut to_w[..n]);
+        let first = self.offset(0);
+        let last = self.offset(n - 1);
+        let closing = self.v.segment(n - 1, last, first);
+        let mut on = closing.on(self.tau) | last.r.v.le(near);
+        let mut prev_inv_d = closing.inv_d();
+        let mut here = first;
+        for k in 0..n {
+            let (ahead, seg) = if k + 1 < n {
+                let ahead = self.offset(k + 1);
+                let seg = self.v.segment(k, here, ahead);
+                on = on | seg.on(self.tau);
+                (ahead, seg)
+            } else {
+                (first, closing)
+            };
+            on = on | here.r.v.le(near);
+            let inv_d = seg.inv_d();
+            let w = self.weight.apply(prev_inv_d, inv_d, here.r);
+            weights[k] = w;
+            area2[k] = seg.a2;
+            to_w[k] = w.scale(self.v.volume_weight[k]);
+            prev_inv_d = inv_d;
+            here = ahead;
+        }
+        on
+    }
+
+    /// Corner `k`'s contributions, from its (centred) weight.
+    #[inline(always)]
+    fn corner(
+        &self,
+        weights: &[Dual<Lanes<T>, N>],
+        area2: &[Dual<Lanes<T>, N>],
+        k: usize,
+    ) -> CornerTerms<Dual<Lanes<T>, N>> {
+        let w = weights[k];
+        let a = if k == 0 { weights.len() - 1 } else { k - 1 };
+        let da = Offset {
+            x: self.xs - Dual::splat(self.v.px[a]),
+            y: self.ys - Dual::splat(self.v.py[a]),
+            r: Dual::zero(),
+        };
+        corner(&self.v.corner(k), w, area2[a], area2[k], da)
+    }
+
+    /// The second sweep, from the centred weights: every vertex's sum of its three corners'
+    /// contributions, `(w_v, grad w_v)`, into `rows` as soon as it is complete.
+    #[inline(always)]
+    fn terms(
+        &self,
+        weights: &[Dual<Lanes<T>, N>],
+        area2: &[Dual<Lanes<T>, N>],
+        rows: &mut Rows<'_, T, N>,
+    ) {
+        let n = self.v.len();
+        let (weights, area2) = (&weights[..n], &area2[..n]);
+        let c0 = self.corner(weights, area2, 0);
+        let c1 = self.corner(weights, area2, 1);
+        // Corner k (k >= 2) completes vertex k - 1: corner k's V^a, corner k - 2's V^b and
+        // corner k - 1's V^r.
+        let (mut to_b_2back, mut to_b_1back, mut to_r_1back) = (c0.to_b, c1.to_b, c1.to_r);
+        for k in 2..n {
+            let c = self.corner(weights, area2, k);
+            rows.put(k - 1, c.to_a + to_b_2back + to_r_1back);
+            (to_b_2back, to_b_1back, to_r_1back) = (to_b_1back, c.to_b, c.to_r);
+        }
+        rows.put(n - 1, c0.to_a + to_b_2back + to_r_1back);
+        rows.put(0, c1.to_a + to_b_1back + c0.to_r);
+    }
+}
+
+/// The rows of a block's lanes, written vertex by vertex: `lambda_v = w_v / W` and `(grad w_v
+/// - lambda_v grad W) / W`, as [`Ring::evaluate_gradients`] computes them, for the lanes in
+/// `write`; `finite` collects whether every value and gradient written is finite.
+struct Rows<'a, T: Real, const N: usize> {
+    rows: [&'a mut [T]; LANES],
+    grads: [&'a mut [T]; LANES],
+    /// `(W, grad W)` and `1 / W`.
+    total: Dual<Lanes<T>, N>,
+    inv: Lanes<T>,
+    write: [bool; LANES],
+    finite: LaneMask,
+}
+
+impl<T: Real, const N: usize> Rows<'_, T, N> {
+    /// Vertex `v`'s value and gradient from its sum.
+    #[inline(always)]
+    fn put(&mut self, v: usize, sum: Dual<Lanes<T>, N>) {
+        let l = sum.v * self.inv;
+        let mut finite = l.is_finite();
+        let g: [Lanes<T>; N] = std::array::from_fn(|k| (sum.g[k] - l * self.total.g[k]) * self.inv);
+        for gk in &g {
+            finite = finite & gk.is_finite();
+        }
+        self.finite = self.finite & finite;
+        for i in 0..LANES {
+            if self.write[i] {
+                self.rows[i][v] = l.0[i];
+                let grad = &mut self.grads[i][v * N..v * N + N];
+                for k in 0..N {
+                    grad[k] = g[k].0[i];
+                }
+            }
+        }
+    }
+}
+
 impl<T: Real, const N: usize> WithCornerWeight<T> for Block<'_, T, N> {
     type Output = u32;
 
@@ -261,46 +403,50 @@ impl<T: Real, const N: usize> WithCornerWeight<T> for Block<'_, T, N> {
             ring,
             xs,
             ys,
-            mut rows,
-            mut grads,
+            rows,
+            grads,
             scratch,
             redo,
         } = self;
-        let (bail, total) = ring.gradient_pass(weight, xs, ys, scratch);
-        let mut redo = redo | bail.bits();
+        let n = ring.n;
+        let inv = Lanes::splat(ring.params.inv_scale);
+        let unit = |k: usize| std::array::from_fn(|j| if j == k { inv } else { Lanes::zero() });
+        let sweeps = Sweeps {
+            v: ring.view(),
+            xs: Dual::new(xs, unit(0)),
+            ys: Dual::new(ys, unit(1)),
+            weight,
+            tau: ring.params.on_facet,
+        };
+        let (weights, rest) = scratch.split_at_mut(n);
+        let (area2, to_w) = rest.split_at_mut(n);
+        let on = sweeps.weights(weights, area2, to_w);
+        // W (as the one-point path adds the centred terms, whose values are these) and the
+        // centring.
+        let raw = sum_in_fours(&to_w[..n]);
+        let tiny = Lanes::splat(ring.params.tiny);
+        let in_range = raw.v.is_finite() & raw.v.gt(tiny);
+        let redo = redo | (on | !in_range).bits();
         if redo == ALL_LANES {
             return redo;
         }
-        let s = split(scratch, ring.n);
-        // The vertices' sums (into the free weights array), then the rows lane by lane.
-        vertex_sums([&*s.to_prev, &*s.to_next, &*s.to_self], |v, sum| {
-            s.weights[v] = sum
-        });
-        let inv = Lanes::one() / total.v;
-        let mut bad = 0u32;
-        for (i, (row, grad)) in rows.iter_mut().zip(grads.iter_mut()).enumerate() {
-            if redo & (1 << i) != 0 {
-                continue;
-            }
-            let mut ok = true;
-            for ((o, g), sum) in row
-                .iter_mut()
-                .zip(grad.chunks_exact_mut(N))
-                .zip(&*s.weights)
-            {
-                let l = sum.v.0[i] * inv.0[i];
-                *o = l;
-                ok &= l.is_finite();
-                for (k, gk) in g.iter_mut().enumerate() {
-                    *gk = (sum.g[k].0[i] - l * total.g[k].0[i]) * inv.0[i];
-                    ok &= gk.is_finite();
-                }
-            }
-            if !ok {
-                bad |= 1 << i;
-            }
+        // The centring, and W with the centred gradients (whose values are the same terms).
+        let mean: [Lanes<T>; N] = std::array::from_fn(|k| raw.g[k] / raw.v);
+        let volume_weight = &ring.view().volume_weight[..n];
+        for ((w, t), vw) in weights.iter_mut().zip(to_w.iter_mut()).zip(volume_weight) {
+            w.g = std::array::from_fn(|k| w.g[k] - w.v * mean[k]);
+            *t = w.scale(*vw);
         }
-        redo |= bad;
-        redo
+        let total = sum_in_fours(&to_w[..n]);
+        let mut out = Rows {
+            rows,
+            grads,
+            total,
+            inv: Lanes::one() / total.v,
+            write: std::array::from_fn(|i| redo & (1 << i) == 0),
+            finite: LaneMask::splat(true),
+        };
+        sweeps.terms(weights, area2, &mut out);
+        redo | (!out.finite).bits()
     }
 }
