@@ -71,7 +71,7 @@ pub(crate) fn segment<T: Real, V: Num<Scalar = T>>(
     ey: T,
     len: T,
 ) -> SegmentTerms<V> {
-    let two = V::splat(T::one() + T::one());
+    let two = T::one() + T::one();
     let a2 = V::sub_scaled_separable::<1, 0>(s.y, ex, s.x, ey);
     let dot = V::products_separable(&[s.x, s.y], &[t.x, t.y]);
     let p = s.r * t.r + dot.abs();
@@ -81,7 +81,7 @@ pub(crate) fn segment<T: Real, V: Num<Scalar = T>>(
     let positive = dot.ge(V::zero());
     SegmentTerms {
         num: sum * V::select(positive, V::one(), p),
-        den: two * V::select(positive, p, a2 * a2),
+        den: V::select(positive, p, a2 * a2).scale(two),
         a2,
     }
 }
@@ -136,7 +136,12 @@ impl<T: Real> CornerWeight<T> {
     /// vertex.
     #[inline(always)]
     pub(crate) fn apply<V: Num<Scalar = T>>(self, inv_d1: V, inv_d2: V, r: V) -> V {
-        self.beta.apply(inv_d1 * inv_d2) * self.alpha.apply(r)
+        let distances = self.beta.apply(inv_d1 * inv_d2);
+        match self.alpha {
+            // (No product with 1: a dual number would still multiply its value by zeros.)
+            Power::Zero => distances,
+            alpha => distances * alpha.apply(r),
+        }
     }
 
     /// `op` run with this weight as a compile-time constant (one monomorphized kernel per
