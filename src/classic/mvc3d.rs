@@ -144,15 +144,43 @@ fn atan_ratio<V: Smooth>(z: V) -> V {
     }
 }
 
-/// `1 - atan(z) / z`, without cancellation for small `z` (its series below 1/2).
+/// The coefficients `(-1)^(n+1) / (2n + 1)`, `n = 1 ..= 24`, of the series of
+/// [`atan_deficit`] (each the double nearest to it).
+const ATAN_SERIES: [f64; 24] = {
+    let mut c = [0.0; 24];
+    let mut n = 1;
+    while n <= 24 {
+        let t = 1.0 / (2 * n + 1) as f64;
+        c[n - 1] = if n % 2 == 1 { t } else { -t };
+        n += 1;
+    }
+    c
+};
+
+/// How many terms of the series of [`atan_deficit`] keep its accuracy at `z = 1/2` (the
+/// omitted tail, at most `z^(2N) / (2N + 3)`, within about `2.5e-16` of the sum, which is at
+/// least `0.28`) for `z^2` below each bound: 4 terms below `1e-4`, 8 below `0.01`, 12 below
+/// `0.05`, 16 below `0.1`, all 24 up to `1/4`.
+fn series_terms(z2: f64) -> usize {
+    match z2 {
+        z2 if z2 < 1e-4 => 4,
+        z2 if z2 < 0.01 => 8,
+        z2 if z2 < 0.05 => 12,
+        z2 if z2 < 0.1 => 16,
+        _ => 24,
+    }
+}
+
+/// `1 - atan(z) / z`, without cancellation for small `z` (its series below 1/2, with as many
+/// terms as [`series_terms`] says, the coefficients from [`ATAN_SERIES`]).
 fn atan_deficit<V: Smooth>(z: V) -> V {
     if z.value().abs() < cast::<V::Scalar>(0.5) {
-        // z^2/3 - z^4/5 + z^6/7 - ..., 24 terms (the next is below 1e-16).
+        // z^2/3 - z^4/5 + z^6/7 - ...
         let z2 = z * z;
+        let terms = nalgebra::try_convert::<V::Scalar, f64>(z2.value()).map_or(24, series_terms);
         let mut sum = V::zero();
-        for n in (1..=24).rev() {
-            let term = cast::<V::Scalar>(1.0 / (2 * n + 1) as f64);
-            sum = V::splat(if n % 2 == 1 { term } else { -term }) + z2 * sum;
+        for c in ATAN_SERIES[..terms].iter().rev() {
+            sum = V::splat(cast::<V::Scalar>(*c)) + z2 * sum;
         }
         z2 * sum
     } else {
