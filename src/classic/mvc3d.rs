@@ -3,7 +3,9 @@
 use super::mvc2d::power_of_two_near;
 use super::{normalize, rescale};
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
+use crate::dual::Dual;
 use crate::error::{EvalError, ShapeError};
+use crate::lanes::{Lanes, LANES};
 use crate::located::Location;
 use crate::num::Num;
 use crate::shape::{power_of_two_scale, ControlShape};
@@ -53,6 +55,8 @@ pub struct MeanValue3d<T: Real> {
     offsets: Vec<Point<T, 3>>,
     rules: Rules<T>,
     inv_scale: T,
+    /// The instruction sets found at construction (for the quadrature's vectorized sums).
+    arch: pulp::Arch,
 }
 
 /// A triangle's precomputed geometry (scaled to unit size). Edge `k` is the one opposite
@@ -86,8 +90,100 @@ struct Triangle<T: Real> {
 }
 
 /// A quadrature rule on a triangle: barycentric coordinates of the nodes and weights summing
-/// to 1.
-type Rule<T> = Vec<([T; 3], T)>;
+/// to 1, [`LANES`] nodes to a [`Nodes`] (the last padded with nodes of weight zero).
+type Rule<T> = Vec<Nodes<T>>;
+
+/// [`LANES`] nodes of a rule: their barycentric coordinates and weights, side by side.
+#[derive(Clone, Debug)]
+pub(crate) struct Nodes<T> {
+    b: [Lanes<T>; 3],
+    w: Lanes<T>,
+}
+
+/// The nodes `(barycentric coordinates, weight)` as a [`Rule`].
+fn chunked<T: Real>(nodes: &[([T; 3], T)]) -> Rule<T> {
+    let third = T::one() / cast::<T>(3.0);
+    nodes
+        .chunks(LANES)
+        .map(|chunk| {
+            let at = |i: usize| chunk.get(i).copied().unwrap_or(([third; 3], T::zero()));
+            Nodes {
+                b: std::array::from_fn(|k| Lanes(std::array::from_fn(|i| at(i).0[k]))),
+                w: Lanes(std::array::from_fn(|i| at(i).1)),
+            }
+        })
+        .collect()
+}
+
+/// What multiplies the formulas' numbers `U` at a quadrature node: the nodes' barycentric
+/// coordinates and weights, [`LANES`] nodes at a time for a scalar (`U = Lanes<T>`, the
+/// point's differences splat), one node at a time for a dual number (`U = Dual<T, N>`: a
+/// constant, which scales).
+pub(crate) trait Coefficient<U>: Copy {
+    /// `self * u`.
+    fn times(self, u: U) -> U;
+    /// `self / u`.
+    fn over(self, u: U) -> U;
+}
+
+impl<T: Real> Coefficient<Lanes<T>> for Lanes<T> {
+    #[inline(always)]
+    fn times(self, u: Lanes<T>) -> Lanes<T> {
+        u * self
+    }
+    #[inline(always)]
+    fn over(self, u: Lanes<T>) -> Lanes<T> {
+        self / u
+    }
+}
+
+impl<T: Real, const N: usize> Coefficient<Dual<T, N>> for T {
+    #[inline(always)]
+    fn times(self, u: Dual<T, N>) -> Dual<T, N> {
+        u.scale(self)
+    }
+    #[inline(always)]
+    fn over(self, u: Dual<T, N>) -> Dual<T, N> {
+        Dual::splat(self) / u
+    }
+}
+
+/// The integrand of `t_k` at a node with barycentric coordinates `b` and weight `w`, `w b_k /
+/// |P - X|^4` (`a_k = P_k - X`): the one formula of every quadrature.
+#[inline(always)]
+pub(crate) fn node_terms<U: Num, C: Coefficient<U>>(a: &[[U; 3]; 3], b: [C; 3], w: C) -> [U; 3] {
+    let aq: [U; 3] =
+        std::array::from_fn(|c| b[0].times(a[0][c]) + b[1].times(a[1][c]) + b[2].times(a[2][c]));
+    let r2 = norm_squared(&aq);
+    let f = w.over(r2 * r2);
+    std::array::from_fn(|k| b[k].times(f))
+}
+
+/// [`Smooth::node_sum`] for a scalar: [`LANES`] nodes at a time, in [`LANES`] partial sums
+/// added pairwise at the end, compiled for the widest instruction set the processor has
+/// (`pulp`'s run-time dispatch).
+struct NodeSum<'a, T> {
+    rule: &'a Rule<T>,
+    a: &'a [[T; 3]; 3],
+}
+
+impl<T: Real> pulp::WithSimd for NodeSum<'_, T> {
+    type Output = [T; 3];
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> [T; 3] {
+        let a: [[Lanes<T>; 3]; 3] =
+            std::array::from_fn(|i| std::array::from_fn(|c| Lanes::splat(self.a[i][c])));
+        let mut acc = [Lanes::zero(); 3];
+        for nodes in self.rule {
+            let terms = node_terms(&a, nodes.b, nodes.w);
+            for k in 0..3 {
+                acc[k] = acc[k] + terms[k];
+            }
+        }
+        std::array::from_fn(|k| (acc[k].0[0] + acc[k].0[1]) + (acc[k].0[2] + acc[k].0[3]))
+    }
+}
 
 /// The rules by distance (in triangle radii), from near to far.
 #[derive(Clone, Debug)]
@@ -133,6 +229,8 @@ pub(crate) trait Smooth: Num<Mask = bool> {
     fn atan(self) -> Self;
     /// `atan2(self, x)`, the angle of `(x, self)`.
     fn atan2(self, x: Self) -> Self;
+    /// The sum of [`node_terms`] over the nodes of `rule` (`a_k = P_k - X`).
+    fn node_sum(arch: pulp::Arch, rule: &Rule<Self::Scalar>, a: &[[Self; 3]; 3]) -> [Self; 3];
 }
 
 impl<T: Real> Smooth for T {
@@ -151,6 +249,11 @@ impl<T: Real> Smooth for T {
     #[inline(always)]
     fn atan2(self, x: T) -> T {
         nalgebra::RealField::atan2(self, x)
+    }
+    /// See [`NodeSum`].
+    #[inline(always)]
+    fn node_sum(arch: pulp::Arch, rule: &Rule<T>, a: &[[T; 3]; 3]) -> [T; 3] {
+        arch.dispatch(NodeSum { rule, a })
     }
 }
 
@@ -251,7 +354,7 @@ fn collapsed_rule<T: Real>(n: usize) -> Rule<T> {
             ));
         }
     }
-    rule
+    chunked(&rule)
 }
 
 /// Radon's 7-point rule of degree 5.
@@ -260,7 +363,7 @@ fn radon_rule<T: Real>() -> Rule<T> {
     let (a1, b1) = ((6.0 - r) / 21.0, (9.0 + 2.0 * r) / 21.0);
     let (a2, b2) = ((6.0 + r) / 21.0, (9.0 - 2.0 * r) / 21.0);
     let (w1, w2) = ((155.0 - r) / 1200.0, (155.0 + r) / 1200.0);
-    [
+    let nodes: Vec<([T; 3], T)> = [
         ([1.0 / 3.0; 3], 9.0 / 40.0),
         ([b1, a1, a1], w1),
         ([a1, b1, a1], w1),
@@ -271,7 +374,8 @@ fn radon_rule<T: Real>() -> Rule<T> {
     ]
     .iter()
     .map(|(b, w)| (b.map(cast), cast(*w)))
-    .collect()
+    .collect();
+    chunked(&nodes)
 }
 
 impl<T: Real> MeanValue3d<T> {
@@ -389,6 +493,7 @@ impl<T: Real> MeanValue3d<T> {
             offsets,
             rules,
             inv_scale,
+            arch: pulp::Arch::new(),
         })
     }
     /// The mesh.
@@ -533,17 +638,7 @@ impl<T: Real> MeanValue3d<T> {
     ) -> [V; 3] {
         let near = nearest(d);
         let scale = dot(&t.normal, &a[near]).scale(t.area);
-        let mut acc = [V::zero(); 3];
-        for (b, w) in rule {
-            let aq: [V; 3] = std::array::from_fn(|c| {
-                a[0][c].scale(b[0]) + a[1][c].scale(b[1]) + a[2][c].scale(b[2])
-            });
-            let r2 = norm_squared(&aq);
-            let f = V::splat(*w) / (r2 * r2);
-            for k in 0..3 {
-                acc[k] = acc[k] + f.scale(b[k]);
-            }
-        }
+        let acc = V::node_sum(self.arch, rule, a);
         acc.map(|v| v * scale)
     }
 

@@ -28,12 +28,13 @@
 //! (`2e-62`) the gradient is that of the point in the same direction at that distance. On a
 //! triangle or at a vertex: [`EvalError::OnBoundary`] with the triangle.
 
-use super::{dot, MeanValue3d, Outcome, Smooth};
+use super::{dot, node_terms, MeanValue3d, Outcome, Rule, Smooth};
 use crate::cast;
 use crate::classic::quotient_gradients;
 use crate::coordinates::{check_gradient_query, Workspace};
 use crate::dual::Dual;
 use crate::error::EvalError;
+use crate::lanes::LANES;
 use crate::located::Location;
 use crate::num::Num;
 use crate::tolerance::largest_finite;
@@ -70,6 +71,21 @@ impl<T: Real, const N: usize> Smooth for Dual<T, N> {
             angle,
             std::array::from_fn(|k| (c * self.g[k] - s * x.g[k]) / r),
         )
+    }
+
+    /// One node at a time (their coefficients scale the duals).
+    #[inline(always)]
+    fn node_sum(_: pulp::Arch, rule: &Rule<T>, a: &[[Self; 3]; 3]) -> [Self; 3] {
+        let mut acc = [Self::zero(); 3];
+        for nodes in rule {
+            for i in 0..LANES {
+                let terms = node_terms(a, nodes.b.map(|b| b.0[i]), nodes.w.0[i]);
+                for k in 0..3 {
+                    acc[k] = acc[k] + terms[k];
+                }
+            }
+        }
+        acc
     }
 }
 
