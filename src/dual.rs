@@ -35,6 +35,17 @@ impl<V: Num, const N: usize> Dual<V, N> {
         }
     }
 
+    /// The same value with the gradient `g - v m`: the number times `exp(-m . x)`, to first
+    /// order at the point (how the gradient passes centre the weights' log-gradients by their
+    /// mean `m`, which the normalization cancels).
+    #[inline(always)]
+    pub(crate) fn centred(self, mean: &[V; N]) -> Self {
+        Self::new(
+            self.v,
+            std::array::from_fn(|k| self.g[k] - self.v * mean[k]),
+        )
+    }
+
     /// `f(g[k])` for every `k` (by index: see [`crate::lanes::Lanes::map`]).
     #[inline(always)]
     fn map_g(self, f: impl Fn(V) -> V) -> [V; N] {

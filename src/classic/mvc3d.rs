@@ -642,9 +642,9 @@ impl<T: Real> MeanValue3d<T> {
         acc.map(|v| v * scale)
     }
 
-    /// `t_k = h ∫_T b_k / |P - X|^4 dA` in closed form from the foot ([`Self::foot`]), or `Err` with the barycentric
-    /// coordinates of the foot of `X` if `X` is on the triangle (within `on_triangle` times
-    /// `snap`).
+    /// `t_k = h ∫_T b_k / |P - X|^4 dA` in closed form from the foot ([`Self::foot`]), or
+    /// `Err` with the barycentric coordinates of the foot of `X` if `X` is on the triangle
+    /// (within `on_triangle` times `snap`).
     ///
     /// In the triangle's plane, with `f` the foot of `X`, `delta_k` the distance of `f` from
     /// edge `k` (positive inside), `nu_k` the edge's outward normal and `rho^2 = |P - f|^2 + h^2`:

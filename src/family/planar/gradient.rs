@@ -64,7 +64,7 @@ impl<T: Real> Planar<T> {
         }
         let mean: [V; N] = std::array::from_fn(|k| raw.g[k] / raw.v);
         for w in weights.iter_mut() {
-            w.g = std::array::from_fn(|k| w.g[k] - w.v * mean[k]);
+            *w = w.centred(&mean);
         }
         let total = self.sweep_corners(at, area2, acc, &*weights);
         let tiny = V::splat(self.params.tiny);

@@ -80,7 +80,7 @@ impl<T: Real> Ring<T> {
         let raw = sum_in_fours(&s.to_self[..n]);
         let mean: [V; N] = std::array::from_fn(|k| raw.g[k] / raw.v);
         for w in s.weights.iter_mut() {
-            w.g = std::array::from_fn(|k| w.g[k] - w.v * mean[k]);
+            *w = w.centred(&mean);
         }
         v.corner_terms(
             a,
@@ -434,7 +434,7 @@ impl<T: Real, const N: usize> WithCornerWeight<T> for Block<'_, T, N> {
         let mean: [Lanes<T>; N] = std::array::from_fn(|k| raw.g[k] / raw.v);
         let volume_weight = &ring.view().volume_weight[..n];
         for ((w, t), vw) in weights.iter_mut().zip(to_w.iter_mut()).zip(volume_weight) {
-            w.g = std::array::from_fn(|k| w.g[k] - w.v * mean[k]);
+            *w = w.centred(&mean);
             *t = w.scale(*vw);
         }
         let total = sum_in_fours(&to_w[..n]);
