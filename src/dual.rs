@@ -285,6 +285,17 @@ impl<V: Num, const N: usize> Num for Dual<V, N> {
         Self::new(v, g)
     }
 
+    /// The value as `V` computes it (`h * (h / s)`); the gradient
+    /// `d(h^2 / s) = q (2 dh - q ds)` with `q = h / s`, without a second division.
+    #[inline(always)]
+    fn square_over(self, s: Self) -> Self {
+        let q = self.v / s.v;
+        Self::new(
+            self.v * q,
+            std::array::from_fn(|k| q * ((self.g[k] + self.g[k]) - q * s.g[k])),
+        )
+    }
+
     #[inline(always)]
     fn select(mask: Self::Mask, a: Self, b: Self) -> Self {
         Self::new(
@@ -299,7 +310,7 @@ impl<V: Num, const N: usize> Num for Dual<V, N> {
 /// largest coordinate (the first on ties), and that one as minus the sum of the others: next
 /// to a vertex its weight's gradient is large and its coordinate near 1, so the quotient rule
 /// would cancel there, while the others' terms are of the size of their results. Whether `W`
-/// is nonzero and every gradient finite.
+/// is nonzero and every gradient finite. (For one point, [`quotient_rule_with`].)
 #[inline(always)]
 pub(crate) fn quotient_rule<T: crate::Real, const N: usize>(
     n: usize,
@@ -311,33 +322,58 @@ pub(crate) fn quotient_rule<T: crate::Real, const N: usize>(
     if !(inv.is_finite() && total.v != T::zero()) {
         return false;
     }
-    let mut dominant = (0, -T::one());
-    for v in 0..n {
-        let l = (weight(v).v * inv).abs();
-        if l > dominant.1 {
-            dominant = (v, l);
+    let put = |v: usize, g: [T; N]| {
+        if let Some(row) = gradients.get_mut(v * N..v * N + N) {
+            row.copy_from_slice(&g);
         }
-    }
-    let dominant = dominant.0;
-    let mut sum = [T::zero(); N];
-    let mut ok = true;
-    for (v, row) in gradients.chunks_exact_mut(N).take(n).enumerate() {
-        if v == dominant {
-            continue;
-        }
-        let w = weight(v);
-        let l = w.v * inv;
-        for k in 0..N {
-            let g = (w.g[k] - l * total.g[k]) * inv;
-            row[k] = g;
-            sum[k] += g;
-            ok &= g.is_finite();
-        }
-    }
-    for k in 0..N {
-        gradients[dominant * N + k] = -sum[k];
+    };
+    let (dominant, g, ok) = quotient_rule_with(n, weight, total, |_, _| {}, put);
+    let dominant = nalgebra::try_convert::<T, f64>(dominant).map_or(0, |d| d as usize);
+    if let Some(row) = gradients.get_mut(dominant * N..dominant * N + N) {
+        row.copy_from_slice(&g);
     }
     ok
+}
+
+/// The quotient rule of [`quotient_rule`] for one point (`V = T`) or several side by side
+/// (`V = Lanes<T>`, lane by lane as one point): `value(v, lambda_v)` for every weight, then
+/// `row(v, grad lambda_v)` for every weight (the dominant's, the largest `|lambda_v|` of its
+/// lane and the first on ties, with a value the caller replaces). Returns the dominant's
+/// index (as a number), its gradient (minus the sum of the others') and whether `1 / W` is
+/// finite, `W` nonzero and every other gradient finite.
+#[inline(always)]
+pub(crate) fn quotient_rule_with<V: Num, const N: usize>(
+    n: usize,
+    weight: impl Fn(usize) -> Dual<V, N>,
+    total: Dual<V, N>,
+    mut value: impl FnMut(usize, V),
+    mut row: impl FnMut(usize, [V; N]),
+) -> (V, [V; N], V::Mask) {
+    let index = |v: usize| V::splat(nalgebra::convert::<f64, V::Scalar>(v as f64));
+    let inv = V::one() / total.v;
+    let mut ok = inv.is_finite() & !total.v.eq(V::zero());
+    let (mut largest, mut dominant) = (-V::one(), V::zero());
+    for v in 0..n {
+        let l = weight(v).v * inv;
+        value(v, l);
+        let a = l.abs();
+        let larger = a.gt(largest);
+        largest = V::select(larger, a, largest);
+        dominant = V::select(larger, index(v), dominant);
+    }
+    let mut sum = [V::zero(); N];
+    for v in 0..n {
+        let w = weight(v);
+        let l = w.v * inv;
+        let g: [V; N] = std::array::from_fn(|k| (w.g[k] - l * total.g[k]) * inv);
+        let other = !dominant.eq(index(v));
+        for k in 0..N {
+            sum[k] = V::select(other, sum[k] + g[k], sum[k]);
+            ok = ok & (!other | g[k].is_finite());
+        }
+        row(v, g);
+    }
+    (dominant, sum.map(|s| -s), ok)
 }
 
 #[cfg(test)]

@@ -14,7 +14,7 @@ use crate::coordinates::{
 use crate::dual::Dual;
 use crate::error::EvalError;
 use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
-use crate::num::Num;
+use crate::num::{Mask, Num};
 use crate::{Point, Real};
 
 /// Whether four `f64` lanes fit one SIMD register here (AVX2 on x86-64, detected at run time).
@@ -148,37 +148,57 @@ where
 
 /// The last step of a gradient kernel: from the accumulated `(w_v, grad w_v)` of every vertex
 /// (`acc`) and `(W, grad W)` (`total`), row `i` gets `lambda_v = w_v / W` and its gradient
-/// `(grad w_v - lambda_v grad W) / W` of lane `i` ([`crate::dual::quotient_rule`]), for every
-/// lane that is `usable`, as the one-point path computes them; returns the bit mask of the
-/// other lanes and of those where a value or a gradient is not finite.
-#[inline(always)]
+/// `(grad w_v - lambda_v grad W) / W` of lane `i` ([`crate::dual::quotient_rule_with`], the
+/// four lanes at once), for every lane that is `usable`, as the one-point path computes them;
+/// returns the bit mask of the other lanes and of those where a value or a gradient is not
+/// finite. Kept out of line: inlined, it changed how the kernel's loops before it were
+/// vectorized, for the worse (8% slower on the icosphere); out of line, with the baseline
+/// instruction set, it is as fast as under its own AVX2 dispatch.
+#[inline(never)]
 pub(crate) fn write_gradient_rows<T: Real, const N: usize>(
-    rows: [&mut [T]; LANES],
-    grads: [&mut [T]; LANES],
+    mut rows: [&mut [T]; LANES],
+    mut grads: [&mut [T]; LANES],
     acc: &[Dual<Lanes<T>, N>],
     total: Dual<Lanes<T>, N>,
     usable: LaneMask,
 ) -> u32 {
-    let mut redo = 0;
-    for (i, (row, grad)) in rows.into_iter().zip(grads).enumerate() {
-        if !usable.lane(i) {
-            redo |= 1 << i;
+    let write = usable.bits();
+    let mut finite = LaneMask::splat(true);
+    let value = |v: usize, l: Lanes<T>| {
+        finite = finite & l.is_finite();
+        for (i, row) in rows.iter_mut().enumerate() {
+            if write & (1 << i) != 0 {
+                if let Some(o) = row.get_mut(v) {
+                    *o = l.0[i];
+                }
+            }
+        }
+    };
+    let row = |v: usize, g: [Lanes<T>; N]| {
+        for (i, grad) in grads.iter_mut().enumerate() {
+            if write & (1 << i) != 0 {
+                if let Some(r) = grad.get_mut(v * N..v * N + N) {
+                    for (o, gk) in r.iter_mut().zip(&g) {
+                        *o = gk.0[i];
+                    }
+                }
+            }
+        }
+    };
+    let (dominant, g, ok) =
+        crate::dual::quotient_rule_with(acc.len(), |v| acc[v], total, value, row);
+    for (i, grad) in grads.iter_mut().enumerate() {
+        if write & (1 << i) == 0 {
             continue;
         }
-        let inv = T::one() / total.v.0[i];
-        let mut ok = inv.is_finite();
-        for (o, a) in row.iter_mut().zip(acc) {
-            let l = a.v.0[i] * inv;
-            *o = l;
-            ok &= l.is_finite();
-        }
-        let lane = |d: &Dual<Lanes<T>, N>| Dual::new(d.v.0[i], d.g.map(|g| g.0[i]));
-        ok &= crate::dual::quotient_rule(acc.len(), |v| lane(&acc[v]), lane(&total), grad);
-        if !ok {
-            redo |= 1 << i;
+        let d = nalgebra::try_convert::<T, f64>(dominant.0[i]).map_or(0, |d| d as usize);
+        if let Some(r) = grad.get_mut(d * N..d * N + N) {
+            for (o, gk) in r.iter_mut().zip(&g) {
+                *o = gk.0[i];
+            }
         }
     }
-    redo
+    !(usable & finite & ok).bits() & ALL_LANES
 }
 
 /// [`run_gradient_blocks`] as an operation for `pulp`'s dispatch.

@@ -137,6 +137,14 @@ pub(crate) trait Num:
         a.scale(ca) - b.scale(cb)
     }
 
+    /// `self * (self / s)` (a square over a positive `s` without the square, which would
+    /// underflow first): a dual number takes its gradient as `q (2 grad self - q grad s)` with
+    /// `q = self / s`, one division where the chain rule through the quotient takes two.
+    #[inline(always)]
+    fn square_over(self, s: Self) -> Self {
+        self * (self / s)
+    }
+
     /// The constant 0.
     #[inline(always)]
     fn zero() -> Self {

@@ -72,7 +72,7 @@ pub(crate) fn facet_height_and_d<'a, T: Real, V: Num<Scalar = T> + 'a, const N: 
         // h (h / (rho + u)), not h^2 / (rho + u): h^2 underflows long before d does. It equals
         // rho - u <= rho; the min keeps it so where h, rounded from a far vertex, exceeds a
         // tiny rho (within eps of the ridge), so that d stays small next to the ridge.
-        let g = V::select(u.gt(V::zero()), (h * (h / (r + u))).min(r), r - u);
+        let g = V::select(u.gt(V::zero()), h.square_over(r + u).min(r), r - u);
         d = d + g.scale(face.k);
     }
     (h, d)

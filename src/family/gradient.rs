@@ -38,10 +38,24 @@ pub(super) enum Scaling<V> {
 }
 
 impl<T: Real, const N: usize> YanSchaefer<T, N> {
-    /// The duals the gradient pass needs: the per-point quantities, a weight per pair and an
-    /// accumulator per vertex.
+    /// The duals the gradient pass needs: the per-point quantities, a weight per pair, the
+    /// inverse and log-gradient of `d` per facet and an accumulator per vertex.
     pub(super) fn gradient_data_len(&self) -> usize {
-        self.point_data_len() + self.geometry.pairs.len() + self.shape.vertices().len()
+        let g = &self.geometry;
+        self.point_data_len() + g.pairs.len() + g.facets.len() + self.shape.vertices().len()
+    }
+
+    /// Splits what follows the point data in the gradient scratch ([`Self::point_data`]'s
+    /// rest) into the pair weights, the per-facet `(1 / d, grad d / d)` and the vertex
+    /// accumulators.
+    #[inline(always)]
+    pub(super) fn gradient_parts<'a, V>(
+        &self,
+        rest: &'a mut [V],
+    ) -> (&'a mut [V], &'a mut [V], &'a mut [V]) {
+        let (weights, rest) = rest.split_at_mut(self.geometry.pairs.len());
+        let (log_d, acc) = rest.split_at_mut(self.geometry.facets.len());
+        (weights, log_d, acc)
     }
 
     /// The gradient of `log c` for pair `p` and `c` itself: `c` relative to `c_ref` for the
@@ -87,26 +101,33 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         custom: impl FnMut(usize) -> (V, [V; N]),
     ) -> (V::Mask, Dual<V, N>) {
         let (mut s, rest) = self.point_data(scratch);
-        let (weights, acc) = rest.split_at_mut(self.geometry.pairs.len());
+        let (weights, log_d, acc) = self.gradient_parts(rest);
         let xd: [Dual<V, N>; N] = std::array::from_fn(|c| Dual::variable(x[c], c));
         let (at_vertex, dmin) = self.per_point(xd, &mut s, far);
         let snap = at_vertex | dmin.v.le(V::splat(self.on_facet * far));
-        self.gradient_weights(&s, weights, scaling, custom);
+        self.gradient_weights(&s, weights, log_d, scaling, custom);
         let total = self.sweep(&s, &mut &*weights, acc);
         (snap, total)
     }
 
     /// Every pair's weight (its value as the value path computes it) with the centred
-    /// gradient `omega_p (g_p - m)` into `weights`; returns `W`.
+    /// gradient `omega_p (g_p - m)` into `weights`, using `log_d` (one per facet) for the
+    /// facets' `(1 / d, grad d / d)`; returns `W`.
     #[inline(always)]
     pub(super) fn gradient_weights<V: Num<Scalar = T>>(
         &self,
         s: &PointData<'_, Dual<V, N>, N>,
         weights: &mut [Dual<V, N>],
+        log_d: &mut [Dual<V, N>],
         scaling: Scaling<V>,
         mut custom: impl FnMut(usize) -> (V, [V; N]),
     ) -> V {
         let (c_ref, qmin) = self.rescaling_of_values(s);
+        // grad log d once per facet (not once per pair it is in).
+        for (l, d) in log_d.iter_mut().zip(s.d.iter()) {
+            let inv = V::one() / d.v;
+            *l = Dual::new(inv, std::array::from_fn(|k| d.g[k] * inv));
+        }
         // The weights and their log-gradients; W and the omega Vol-weighted sum of the
         // log-gradients, pair by pair as the sweep adds W.
         let beta = V::splat(self.beta);
@@ -114,6 +135,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         let mut mean = [V::zero(); N];
         for (p, w) in self.geometry.pairs.iter().zip(weights.iter_mut()) {
             let (d1, d2) = (s.d[p.facets[0]], s.d[p.facets[1]]);
+            let (l1, l2) = (&log_d[p.facets[0]].g, &log_d[p.facets[1]].g);
             let (c, log_c) = self.log_c_gradient(p, s, c_ref, &mut custom);
             let omega = match scaling {
                 Scaling::Rescaled => pair_weight(c, self.fall_off, qmin, d1.v, d2.v),
@@ -122,9 +144,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
                     (l - lmax).exp()
                 }
             };
-            let (i1, i2) = (V::one() / d1.v, V::one() / d2.v);
-            let g: [V; N] =
-                std::array::from_fn(|k| log_c[k] - beta * (d1.g[k] * i1 + d2.g[k] * i2));
+            let g: [V; N] = std::array::from_fn(|k| log_c[k] - beta * (l1[k] + l2[k]));
             let term = omega.scale(p.volume_weight);
             total = total + term;
             for (m, gk) in mean.iter_mut().zip(g) {
@@ -240,12 +260,11 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         if let Some(e) = error {
             return Err(e);
         }
-        let pairs = self.geometry.pairs.len();
         let (s, rest) = self.point_data(scratch);
         if snap || self.takes_near_form(&s, far) {
             return self.gradients_near_point(x, workspace, out, gradients);
         }
-        let acc = &rest[pairs..];
+        let (_, _, acc) = self.gradient_parts(rest);
         let values_ok = normalize_values(acc, total, out, far);
         if values_ok && normalize_gradients(acc, total, gradients, far) {
             return Ok(());
@@ -256,7 +275,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         let custom = |pair: usize| self.custom_gradient(pair, x, &mut None);
         let (_, total) = self.gradient_pass(x.data.0[0], scratch, Scaling::Log(lmax), far, custom);
         let (_, rest) = self.point_data(scratch);
-        let acc = &rest[pairs..];
+        let (_, _, acc) = self.gradient_parts(rest);
         if !values_ok && !normalize_values(acc, total, out, far) {
             return Err(EvalError::OutOfRange);
         }
@@ -282,7 +301,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         let at = self.pulled_out(x);
         let scratch = workspace.duals(self.gradient_data_len());
         let (mut s, rest) = self.point_data(scratch);
-        let (weights, acc) = rest.split_at_mut(self.geometry.pairs.len());
+        let (weights, log_d, acc) = self.gradient_parts(rest);
         let xd: [Dual<T, N>; N] = std::array::from_fn(|c| Dual::variable(at[c], c));
         self.per_point_local(xd, &mut s, T::one(), |d| d.v);
         if let Some(facet) = self.on_boundary_local(&s) {
@@ -290,14 +309,14 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         }
         let mut error = None;
         let custom = |pair: usize| self.custom_gradient(pair, &at, &mut error);
-        let mut total = self.gradient_weights(&s, weights, Scaling::Rescaled, custom);
+        let mut total = self.gradient_weights(&s, weights, log_d, Scaling::Rescaled, custom);
         if let Some(e) = error {
             return Err(e);
         }
         if !(total > T::zero() && total.is_finite()) {
             let lmax = self.largest_log_weight(&s, &at);
             let custom = |pair: usize| self.custom_gradient(pair, &at, &mut None);
-            total = self.gradient_weights(&s, weights, Scaling::Log(lmax), custom);
+            total = self.gradient_weights(&s, weights, log_d, Scaling::Log(lmax), custom);
         }
         let near = tolerance::gradient_near::<T>();
         if self.gradients_near(&s, weights, total, near, gradients) {
@@ -443,7 +462,7 @@ impl<T: Real, const N: usize> GradientKernel<T, N> for YanSchaefer<T, N> {
         let near = self.takes_near_form(&s, T::one());
         let redo = redo | failed | self.far_lanes(x) | (snap | near).bits();
         let usable = !LaneMask::from_bits(redo) & total.v.gt(Lanes::zero()) & total.v.is_finite();
-        let acc = &rest[self.geometry.pairs.len()..];
+        let (_, _, acc) = self.gradient_parts(rest);
         redo | kernel::write_gradient_rows(rows, grads, acc, total, usable)
     }
 }

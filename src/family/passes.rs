@@ -74,12 +74,14 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         far: T,
     ) -> (V::Mask, V) {
         let g = &self.geometry;
-        let inv_scale = V::splat(self.inv_scale * far);
+        // (`scale`, not a product with a splat: a dual number's gradient is then the seed's
+        // unit vector scaled, without the products with the constant's zero gradient.)
+        let inv_scale = self.inv_scale * far;
         let mut at_vertex = V::Mask::splat(false);
         for (d, v) in s.diffs.iter_mut().zip(self.shape.vertices()) {
             let mut zero = V::Mask::splat(true);
             for (c, dc) in d.iter_mut().enumerate() {
-                *dc = (x[c] - V::splat(v[c])) * inv_scale;
+                *dc = (x[c] - V::splat(v[c])).scale(inv_scale);
                 zero = zero & dc.eq(V::zero());
             }
             at_vertex = at_vertex | zero;
@@ -121,10 +123,10 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         value: impl Fn(V) -> T,
     ) -> T {
         let g = &self.geometry;
-        let inv_scale = V::splat(self.inv_scale * far);
+        let inv_scale = self.inv_scale * far;
         for (d, v) in s.diffs.iter_mut().zip(self.shape.vertices()) {
             for (c, dc) in d.iter_mut().enumerate() {
-                *dc = (x[c] - V::splat(v[c])) * inv_scale;
+                *dc = (x[c] - V::splat(v[c])).scale(inv_scale);
             }
         }
         let diffs = &*s.diffs;
