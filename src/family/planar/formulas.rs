@@ -15,6 +15,7 @@
 //! `omega V^a = omega coef_a A2(f2)`, `omega V^b = omega coef_b A2(f1)`,
 //! `omega V^r = omega (D_a x g)` and `omega Vol(S)` to `W`.
 
+use crate::dual::Dual;
 use crate::num::Num;
 use crate::power::Power;
 use crate::Real;
@@ -84,6 +85,55 @@ pub(crate) fn segment<T: Real, V: Num<Scalar = T>>(
         den: V::select(positive, p, a2 * a2).scale(two),
         a2,
     }
+}
+
+/// A segment's `1 / d` and `A2` with their gradients (the gradient passes'
+/// [`segment`]), from the offsets of its ends with theirs: the values are [`segment`]'s, with
+/// `V` (so bit for bit the value path's); the gradients are those of `d = r_s + r_t - |e|` and
+/// `A2 = D_s x e`,
+///
+/// ```text
+/// grad (1 / d) = -(1 / d)^2 (grad r_s + grad r_t),    grad A2 = grad D_s x e,
+/// ```
+///
+/// with `grad r` the unit vector from the vertex (the offsets' own gradients). Next to the
+/// segment, `grad r_s + grad r_t` cancels to an absolute accuracy of `eps`: an error of the
+/// log-gradient of `1 / d` that both of the segment's corners share, which the centring of the
+/// weights' gradients takes out (`family::gradient`). Differentiating the value formula's
+/// steps instead (num, den, their quotient) costs about three times as much.
+#[inline(always)]
+pub(crate) fn segment_gradient<T: Real, V: Num<Scalar = T>, const N: usize>(
+    s: Offset<Dual<V, N>>,
+    t: Offset<Dual<V, N>>,
+    ex: T,
+    ey: T,
+    len: T,
+) -> SegmentGradient<V, N> {
+    let value = |o: Offset<Dual<V, N>>| Offset {
+        x: o.x.v,
+        y: o.y.v,
+        r: o.r.v,
+    };
+    let terms = segment(value(s), value(t), ex, ey, len);
+    let inv_d = terms.inv_d();
+    let minus_square = -(inv_d * inv_d);
+    SegmentGradient {
+        terms,
+        inv_d: Dual::new(
+            inv_d,
+            std::array::from_fn(|k| minus_square * (s.r.g[k] + t.r.g[k])),
+        ),
+        a2: Dual::sub_scaled_separable::<1, 0>(s.y, ex, s.x, ey),
+    }
+}
+
+/// A segment's terms ([`SegmentTerms`], for the test of a point on it) and its `1 / d` and
+/// `A2` with their gradients ([`segment_gradient`]).
+#[derive(Clone, Copy)]
+pub(crate) struct SegmentGradient<V, const N: usize> {
+    pub terms: SegmentTerms<V>,
+    pub inv_d: Dual<V, N>,
+    pub a2: Dual<V, N>,
 }
 
 /// The corner weight's exponents: `omega = (1 / (d1 d2))^beta r^alpha` with beta in {1, 2} and

@@ -7,7 +7,9 @@
 //! those of the value path, bit for bit. A point on a segment, or out of the fast path's
 //! range, is left to the generic path's gradients.
 
-use super::super::formulas::{corner, CornerTerms, CornerWeight, Offset, WithCornerWeight};
+use super::super::formulas::{
+    corner, segment_gradient, CornerTerms, CornerWeight, Offset, SegmentGradient, WithCornerWeight,
+};
 use super::super::gradient::near_a_vertex;
 use super::super::Offsets;
 use super::{sum_in_fours, vertex_sums, Ring, View};
@@ -57,7 +59,7 @@ impl<T: Real> Ring<T> {
                 r: &s.r[2..n + 2],
             },
         );
-        let on = v.segments(
+        let on = v.segments_with_gradients(
             from,
             to,
             self.params.on_facet,
@@ -118,6 +120,47 @@ impl<T: Real> Ring<T> {
             out,
             gradients,
         })
+    }
+}
+
+impl<T: Real> View<'_, T> {
+    /// Segment `k` from `s = X - P_k` to `t = X - P_{k+1}`, with gradients
+    /// ([`segment_gradient`]).
+    #[inline(always)]
+    fn segment_gradient<V: Num<Scalar = T>, const N: usize>(
+        &self,
+        k: usize,
+        s: Offset<Dual<V, N>>,
+        t: Offset<Dual<V, N>>,
+    ) -> SegmentGradient<V, N> {
+        segment_gradient(s, t, self.ex[k], self.ey[k], self.len[k])
+    }
+
+    /// `View::segments` with gradients: `1 / d` and `A2` of every segment `k` (from `s[k]` to
+    /// `t[k]`) into `[inv_d, area2]`, shifted by one (index `k + 1` holds segment `k`, index 0
+    /// segment `n - 1`); where the point is on a segment.
+    #[inline(always)]
+    fn segments_with_gradients<V: Num<Scalar = T>, const N: usize>(
+        &self,
+        s: Offsets<'_, Dual<V, N>>,
+        t: Offsets<'_, Dual<V, N>>,
+        tau: T,
+        [inv_d, area2]: [&mut [Dual<V, N>]; 2],
+    ) -> V::Mask {
+        let n = self.len();
+        let mut on_any = V::Mask::splat(false);
+        {
+            let (inv_d1, area1) = (&mut inv_d[1..=n], &mut area2[1..=n]);
+            for k in 0..n {
+                let sg = self.segment_gradient(k, s.at(k), t.at(k));
+                on_any = on_any | sg.terms.on(tau);
+                inv_d1[k] = sg.inv_d;
+                area1[k] = sg.a2;
+            }
+        }
+        inv_d[0] = inv_d[n];
+        area2[0] = area2[n];
+        on_any
     }
 }
 
@@ -289,21 +332,21 @@ impl<T: Real, const N: usize> Sweeps<'_, T, N> {
         let (weights, area2, to_w) = (&mut weights[..n], &mut area2[..n], &mut to_w[..n]);
         let first = self.offset(0);
         let last = self.offset(n - 1);
-        let closing = self.v.segment(n - 1, last, first);
-        let mut on = closing.on(self.tau) | last.r.v.le(near);
-        let mut prev_inv_d = closing.inv_d();
+        let closing = self.v.segment_gradient(n - 1, last, first);
+        let mut on = closing.terms.on(self.tau) | last.r.v.le(near);
+        let mut prev_inv_d = closing.inv_d;
         let mut here = first;
         for k in 0..n {
             let (ahead, seg) = if k + 1 < n {
                 let ahead = self.offset(k + 1);
-                let seg = self.v.segment(k, here, ahead);
-                on = on | seg.on(self.tau);
+                let seg = self.v.segment_gradient(k, here, ahead);
+                on = on | seg.terms.on(self.tau);
                 (ahead, seg)
             } else {
                 (first, closing)
             };
             on = on | here.r.v.le(near);
-            let inv_d = seg.inv_d();
+            let inv_d = seg.inv_d;
             let w = self.weight.apply(prev_inv_d, inv_d, here.r);
             weights[k] = w;
             area2[k] = seg.a2;
