@@ -151,11 +151,54 @@ where
 /// `(grad w_v - lambda_v grad W) / W` of lane `i` ([`crate::dual::quotient_rule_with`], the
 /// four lanes at once), for every lane that is `usable`, as the one-point path computes them;
 /// returns the bit mask of the other lanes and of those where a value or a gradient is not
-/// finite. Kept out of line: inlined, it changed how the kernel's loops before it were
-/// vectorized, for the worse (8% slower on the icosphere); out of line, with the baseline
-/// instruction set, it is as fast as under its own AVX2 dispatch.
+/// finite. Kept out of line, under its own run-time dispatch (for the fused multiply-adds):
+/// inlined into a kernel, it changed how the kernel's loops before it were vectorized, for
+/// the worse (8% slower on the icosphere).
 #[inline(never)]
 pub(crate) fn write_gradient_rows<T: Real, const N: usize>(
+    rows: [&mut [T]; LANES],
+    grads: [&mut [T]; LANES],
+    acc: &[Dual<Lanes<T>, N>],
+    total: Dual<Lanes<T>, N>,
+    usable: LaneMask,
+) -> u32 {
+    pulp::Arch::new().dispatch(GradientRowsOut {
+        rows,
+        grads,
+        acc,
+        total,
+        usable,
+    })
+}
+
+/// [`write_gradient_rows`] as an operation for `pulp`'s dispatch.
+struct GradientRowsOut<'a, 'r, T, const N: usize> {
+    rows: [&'r mut [T]; LANES],
+    grads: [&'r mut [T]; LANES],
+    acc: &'a [Dual<Lanes<T>, N>],
+    total: Dual<Lanes<T>, N>,
+    usable: LaneMask,
+}
+
+impl<T: Real, const N: usize> pulp::WithSimd for GradientRowsOut<'_, '_, T, N> {
+    type Output = u32;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> u32 {
+        let GradientRowsOut {
+            rows,
+            grads,
+            acc,
+            total,
+            usable,
+        } = self;
+        gradient_rows_out(rows, grads, acc, total, usable)
+    }
+}
+
+/// The body of [`write_gradient_rows`].
+#[inline(always)]
+fn gradient_rows_out<T: Real, const N: usize>(
     mut rows: [&mut [T]; LANES],
     mut grads: [&mut [T]; LANES],
     acc: &[Dual<Lanes<T>, N>],
