@@ -401,12 +401,15 @@ impl<T: Real, const N: usize> Sweeps<'_, T, N> {
     }
 }
 
-/// The rows of a block's lanes, written vertex by vertex: `lambda_v = w_v / W` and `(grad w_v
-/// - lambda_v grad W) / W`, as [`Ring::evaluate_gradients`] computes them, for the lanes in
-/// `write`; `finite` collects whether every value and gradient written is finite.
+/// The rows of a block's lanes: `lambda_v = w_v / W` and `(grad w_v - lambda_v grad W) / W`,
+/// as [`Ring::evaluate_gradients`] computes them, vertex by vertex into `done` (in the
+/// caches), then row by row for the lanes in `write` ([`Rows::write`]: one row at a time, so
+/// the stores stream into memory); `finite` collects whether every value and gradient is
+/// finite.
 struct Rows<'a, T: Real, const N: usize> {
     rows: [&'a mut [T]; LANES],
     grads: [&'a mut [T]; LANES],
+    done: &'a mut [Dual<Lanes<T>, N>],
     /// `(W, grad W)` and `1 / W`.
     total: Dual<Lanes<T>, N>,
     inv: Lanes<T>,
@@ -426,12 +429,22 @@ impl<T: Real, const N: usize> Rows<'_, T, N> {
             finite = finite & gk.is_finite();
         }
         self.finite = self.finite & finite;
-        for i in 0..LANES {
-            if self.write[i] {
-                self.rows[i][v] = l.0[i];
-                let grad = &mut self.grads[i][v * N..v * N + N];
-                for k in 0..N {
-                    grad[k] = g[k].0[i];
+        self.done[v] = Dual::new(l, g);
+    }
+
+    /// Every lane's row and gradient rows from `done`, for the lanes in `write`.
+    #[inline(always)]
+    fn write(self) {
+        let n = self.done.len();
+        for (i, (row, grad)) in self.rows.into_iter().zip(self.grads).enumerate() {
+            if !self.write[i] {
+                continue;
+            }
+            let rows = row[..n].iter_mut().zip(grad[..n * N].chunks_exact_mut(N));
+            for ((value, gradient), d) in rows.zip(&*self.done) {
+                *value = d.v.0[i];
+                for (g, dg) in gradient.iter_mut().zip(&d.g) {
+                    *g = dg.0[i];
                 }
             }
         }
@@ -485,12 +498,15 @@ impl<T: Real, const N: usize> WithCornerWeight<T> for Block<'_, T, N> {
         let mut out = Rows {
             rows,
             grads,
+            done: &mut to_w[..n],
             total,
             inv: Lanes::one() / total.v,
             write: std::array::from_fn(|i| redo & (1 << i) == 0),
             finite: LaneMask::splat(true),
         };
         sweeps.terms(weights, area2, &mut out);
-        redo | (!out.finite).bits()
+        let finite = out.finite;
+        out.write();
+        redo | (!finite).bits()
     }
 }
