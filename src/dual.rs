@@ -42,7 +42,7 @@ impl<V: Num, const N: usize> Dual<V, N> {
     pub(crate) fn centred(self, mean: &[V; N]) -> Self {
         Self::new(
             self.v,
-            std::array::from_fn(|k| (-self.v).mul_add(mean[k], self.g[k])),
+            std::array::from_fn(|k| self.g[k] - self.v * mean[k]),
         )
     }
 
@@ -85,7 +85,7 @@ impl<V: Num, const N: usize> Mul for Dual<V, N> {
     fn mul(self, o: Self) -> Self {
         Self::new(
             self.v * o.v,
-            std::array::from_fn(|k| self.g[k].mul_add(o.v, self.v * o.g[k])),
+            std::array::from_fn(|k| self.g[k] * o.v + self.v * o.g[k]),
         )
     }
 }
@@ -99,10 +99,7 @@ impl<V: Num, const N: usize> Div for Dual<V, N> {
         // components.
         let v = self.v / o.v;
         let inv = V::one() / o.v;
-        Self::new(
-            v,
-            std::array::from_fn(|k| (-v).mul_add(o.g[k], self.g[k]) * inv),
-        )
+        Self::new(v, std::array::from_fn(|k| (self.g[k] - v * o.g[k]) * inv))
     }
 }
 
@@ -182,7 +179,7 @@ impl<V: Num, const N: usize> Num for Dual<V, N> {
         );
         let mut g = self.g;
         for (k, gk) in g.iter_mut().enumerate() {
-            *gk = a.mul_add(self.g[k], b * o.g[k]);
+            *gk = a * self.g[k] + b * o.g[k];
         }
         Self::new(h, g)
     }
@@ -258,7 +255,7 @@ impl<V: Num, const N: usize> Num for Dual<V, N> {
         }
         let g = std::array::from_fn(|k| {
             if k < M {
-                a[k].g[k].mul_add(b[k].v, a[k].v * b[k].g[k])
+                a[k].g[k] * b[k].v + a[k].v * b[k].g[k]
             } else {
                 V::zero()
             }
@@ -286,15 +283,6 @@ impl<V: Num, const N: usize> Num for Dual<V, N> {
             }
         });
         Self::new(v, g)
-    }
-
-    /// The value as `V` fuses it; the gradient `g a + v grad a + grad b`, fused.
-    #[inline(always)]
-    fn mul_add(self, a: Self, b: Self) -> Self {
-        Self::new(
-            self.v.mul_add(a.v, b.v),
-            std::array::from_fn(|k| self.g[k].mul_add(a.v, self.v.mul_add(a.g[k], b.g[k]))),
-        )
     }
 
     #[inline(always)]
@@ -340,7 +328,7 @@ pub(crate) fn quotient_rule<T: crate::Real, const N: usize>(
         let w = weight(v);
         let l = w.v * inv;
         for k in 0..N {
-            let g = (-l).mul_add(total.g[k], w.g[k]) * inv;
+            let g = (w.g[k] - l * total.g[k]) * inv;
             row[k] = g;
             sum[k] += g;
             ok &= g.is_finite();

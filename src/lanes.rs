@@ -152,13 +152,6 @@ impl<T: Real> Num for Lanes<T> {
     type Mask = LaneMask;
 
     #[inline(always)]
-    fn mul_add(self, a: Self, b: Self) -> Self {
-        Self(std::array::from_fn(|i| {
-            <T as Num>::mul_add(self.0[i], a.0[i], b.0[i])
-        }))
-    }
-
-    #[inline(always)]
     fn splat(x: T) -> Self {
         Self([x; LANES])
     }

@@ -92,11 +92,6 @@ pub(crate) trait Num:
     /// `if mask { a } else { b }`, value by value.
     fn select(mask: Self::Mask, a: Self, b: Self) -> Self;
 
-    /// `self * a + b` rounded once (a fused multiply-add). The derivatives of dual numbers use
-    /// it; the value formulas do not (their roundings are those of the separate operations, in
-    /// every path).
-    fn mul_add(self, a: Self, b: Self) -> Self;
-
     /// `self * s` for a constant `s` (the same operation as `self * Self::splat(s)`; a dual
     /// number skips the derivative of the constant).
     #[inline(always)]
@@ -157,11 +152,6 @@ pub(crate) trait Num:
 impl<T: Real> Num for T {
     type Scalar = T;
     type Mask = bool;
-
-    #[inline(always)]
-    fn mul_add(self, a: Self, b: Self) -> Self {
-        nalgebra::ComplexField::mul_add(self, a, b)
-    }
 
     #[inline(always)]
     fn splat(x: T) -> Self {

@@ -235,7 +235,7 @@ impl<T: Real, const N: usize> WithCornerWeight<T> for OnePoint<'_, T, N> {
             out[v] = l;
             ok &= l.is_finite();
             for k in 0..N {
-                let g = (-l).mul_add(total.g[k], sum.g[k]) * inv;
+                let g = (sum.g[k] - l * total.g[k]) * inv;
                 gradients[v * N + k] = g;
                 ok &= g.is_finite();
             }
@@ -423,8 +423,7 @@ impl<T: Real, const N: usize> Rows<'_, T, N> {
     fn put(&mut self, v: usize, sum: Dual<Lanes<T>, N>) {
         let l = sum.v * self.inv;
         let mut finite = l.is_finite();
-        let g: [Lanes<T>; N] =
-            std::array::from_fn(|k| (-l).mul_add(self.total.g[k], sum.g[k]) * self.inv);
+        let g: [Lanes<T>; N] = std::array::from_fn(|k| (sum.g[k] - l * self.total.g[k]) * self.inv);
         for gk in &g {
             finite = finite & gk.is_finite();
         }
