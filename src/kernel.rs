@@ -151,9 +151,9 @@ where
 /// `(grad w_v - lambda_v grad W) / W` of lane `i` ([`crate::dual::quotient_rule_with`], the
 /// four lanes at once), for every lane that is `usable`, as the one-point path computes them;
 /// returns the bit mask of the other lanes and of those where a value or a gradient is not
-/// finite. Kept out of line, under its own run-time dispatch (for the fused multiply-adds):
-/// inlined into a kernel, it changed how the kernel's loops before it were vectorized, for
-/// the worse (8% slower on the icosphere).
+/// finite. Kept out of line, under its own run-time dispatch: inlined into a kernel, it
+/// changed how the kernel's loops before it were vectorized, for the worse (8% slower on the
+/// icosphere).
 #[inline(never)]
 pub(crate) fn write_gradient_rows<T: Real, const N: usize>(
     rows: [&mut [T]; LANES],
