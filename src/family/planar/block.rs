@@ -42,7 +42,7 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for Planar<T> {
         let (area2, acc) = rest.split_at_mut(ns);
         self.offsets(xs, ys, [&mut *dx, &mut *dy, &mut *r]);
         let at = Offsets { x: dx, y: dy, r };
-        let on = self.segments(at, inv_d, area2);
+        let on = self.segments::<_, super::formulas::Values>(at, inv_d, area2);
         let total = self.params.weight.dispatch(Corners {
             planar: self,
             at,

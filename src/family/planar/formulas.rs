@@ -127,6 +127,44 @@ pub(crate) fn segment_gradient<T: Real, V: Num<Scalar = T>, const N: usize>(
     }
 }
 
+/// What a pass takes of each segment: where the point is on it (`d <= tau`), its `1 / d` and
+/// its `A2`, as values ([`Values`], by [`segment`]) or with their gradients
+/// ([`WithGradients`], by [`segment_gradient`]), so the passes over the segments are written
+/// once for both.
+pub(crate) trait SegmentForm<T: Real, D: Num<Scalar = T>> {
+    /// The segment from `s` to `t` with edge `(ex, ey)` of length `len`.
+    fn parts(s: Offset<D>, t: Offset<D>, ex: T, ey: T, len: T, tau: T) -> (D::Mask, D, D);
+}
+
+/// The segments' values ([`segment`]).
+pub(crate) struct Values;
+
+impl<T: Real, V: Num<Scalar = T>> SegmentForm<T, V> for Values {
+    #[inline(always)]
+    fn parts(s: Offset<V>, t: Offset<V>, ex: T, ey: T, len: T, tau: T) -> (V::Mask, V, V) {
+        let terms = segment(s, t, ex, ey, len);
+        (terms.on(tau), terms.inv_d(), terms.a2)
+    }
+}
+
+/// The segments with their gradients ([`segment_gradient`]).
+pub(crate) struct WithGradients;
+
+impl<T: Real, V: Num<Scalar = T>, const N: usize> SegmentForm<T, Dual<V, N>> for WithGradients {
+    #[inline(always)]
+    fn parts(
+        s: Offset<Dual<V, N>>,
+        t: Offset<Dual<V, N>>,
+        ex: T,
+        ey: T,
+        len: T,
+        tau: T,
+    ) -> (V::Mask, Dual<V, N>, Dual<V, N>) {
+        let sg = segment_gradient(s, t, ex, ey, len);
+        (sg.terms.on(tau), sg.inv_d, sg.a2)
+    }
+}
+
 /// A segment's terms ([`SegmentTerms`], for the test of a point on it) and its `1 / d` and
 /// `A2` with their gradients ([`segment_gradient`]).
 #[derive(Clone, Copy)]

@@ -6,7 +6,7 @@
 //! `tolerance::gradient_near`), or out of the fast path's range is left to the generic path.
 
 use super::super::gradient::{normalize_gradients, normalize_values};
-use super::formulas::segment_gradient;
+use super::formulas::WithGradients;
 use super::{Offsets, Planar};
 use crate::dual::Dual;
 use crate::kernel::{self, GradientKernel};
@@ -47,7 +47,7 @@ impl<T: Real> Planar<T> {
             [&mut *dx, &mut *dy, &mut *r],
         );
         let at = Offsets { x: dx, y: dy, r };
-        let on = self.segments_with_gradients(at, inv_d, area2);
+        let on = self.segments::<_, WithGradients>(at, inv_d, area2);
         // Three or more segments near: the generic path's form for the boundary.
         let limit = V::splat(T::one() / tolerance::gradient_near::<T>());
         let count = inv_d.iter().fold(V::zero(), |c, d| {
@@ -96,26 +96,6 @@ impl<T: Real> Planar<T> {
         let acc = &scratch[scratch.len() - self.px.len()..];
         normalize_values(acc, total, out, T::one())
             & normalize_gradients(acc, total, gradients, T::one())
-    }
-}
-
-impl<T: Real> Planar<T> {
-    /// `Planar::segments` with gradients ([`segment_gradient`]): `1 / d` and `A2` of every
-    /// segment into `inv_d` and `area2`; where the point is on a segment.
-    #[inline(always)]
-    fn segments_with_gradients<V: Num<Scalar = T>, const N: usize>(
-        &self,
-        at: Offsets<'_, Dual<V, N>>,
-        inv_d: &mut [Dual<V, N>],
-        area2: &mut [Dual<V, N>],
-    ) -> V::Mask {
-        let mut on = V::Mask::splat(false);
-        for (k, sg) in self.segments.iter().enumerate() {
-            let terms = segment_gradient(at.at(sg.s), at.at(sg.t), sg.ex, sg.ey, sg.len);
-            on = on | terms.terms.on(self.params.on_facet);
-            (inv_d[k], area2[k]) = (terms.inv_d, terms.a2);
-        }
-        on
     }
 }
 

@@ -18,7 +18,9 @@ mod ring;
 pub(crate) use formulas::CornerWeight;
 pub(crate) use ring::Ring;
 
-use self::formulas::{corner, offset, segment, CornerData, Offset, WithCornerWeight};
+use self::formulas::{
+    corner, offset, segment, CornerData, Offset, SegmentForm, Values, WithCornerWeight,
+};
 use crate::lanes::{Lanes, LANES};
 use crate::located::{unit_coordinates, Location};
 use crate::num::{Mask, Num};
@@ -200,7 +202,7 @@ impl<T: Real> Planar<T> {
     /// `1 / d` and `A2` of every segment into `inv_d` and `area2`; where the point is on a
     /// segment.
     #[inline(always)]
-    fn segments<V: Num<Scalar = T>>(
+    fn segments<V: Num<Scalar = T>, F: SegmentForm<T, V>>(
         &self,
         at: Offsets<'_, V>,
         inv_d: &mut [V],
@@ -208,9 +210,10 @@ impl<T: Real> Planar<T> {
     ) -> V::Mask {
         let mut on = V::Mask::splat(false);
         for (k, sg) in self.segments.iter().enumerate() {
-            let terms = segment(at.at(sg.s), at.at(sg.t), sg.ex, sg.ey, sg.len);
-            on = on | terms.on(self.params.on_facet);
-            (inv_d[k], area2[k]) = (terms.inv_d(), terms.a2);
+            let tau = self.params.on_facet;
+            let (on_k, inv, a2) = F::parts(at.at(sg.s), at.at(sg.t), sg.ex, sg.ey, sg.len, tau);
+            on = on | on_k;
+            (inv_d[k], area2[k]) = (inv, a2);
         }
         on
     }
@@ -365,7 +368,7 @@ impl<T: Real> Planar<T> {
         let (inv_d, area2) = rest.split_at_mut(self.segments.len());
         self.offsets(xs, ys, [&mut *dx, &mut *dy, &mut *r]);
         let at = Offsets { x: dx, y: dy, r };
-        if self.segments(at, inv_d, area2) {
+        if self.segments::<_, Values>(at, inv_d, area2) {
             // On a segment (or at a vertex): its barycentric coordinates.
             let tau = self.params.on_facet;
             let (k, sg) =

@@ -9,6 +9,7 @@
 
 use super::super::formulas::{
     corner, segment_gradient, CornerTerms, CornerWeight, Offset, SegmentGradient, WithCornerWeight,
+    WithGradients,
 };
 use super::super::gradient::near_a_vertex;
 use super::super::Offsets;
@@ -59,7 +60,7 @@ impl<T: Real> Ring<T> {
                 r: &s.r[2..n + 2],
             },
         );
-        let on = v.segments_with_gradients(
+        let on = v.segments::<_, WithGradients>(
             from,
             to,
             self.params.on_facet,
@@ -134,33 +135,6 @@ impl<T: Real> View<'_, T> {
         t: Offset<Dual<V, N>>,
     ) -> SegmentGradient<V, N> {
         segment_gradient(s, t, self.ex[k], self.ey[k], self.len[k])
-    }
-
-    /// `View::segments` with gradients: `1 / d` and `A2` of every segment `k` (from `s[k]` to
-    /// `t[k]`) into `[inv_d, area2]`, shifted by one (index `k + 1` holds segment `k`, index 0
-    /// segment `n - 1`); where the point is on a segment.
-    #[inline(always)]
-    fn segments_with_gradients<V: Num<Scalar = T>, const N: usize>(
-        &self,
-        s: Offsets<'_, Dual<V, N>>,
-        t: Offsets<'_, Dual<V, N>>,
-        tau: T,
-        [inv_d, area2]: [&mut [Dual<V, N>]; 2],
-    ) -> V::Mask {
-        let n = self.len();
-        let mut on_any = V::Mask::splat(false);
-        {
-            let (inv_d1, area1) = (&mut inv_d[1..=n], &mut area2[1..=n]);
-            for k in 0..n {
-                let sg = self.segment_gradient(k, s.at(k), t.at(k));
-                on_any = on_any | sg.terms.on(tau);
-                inv_d1[k] = sg.inv_d;
-                area1[k] = sg.a2;
-            }
-        }
-        inv_d[0] = inv_d[n];
-        area2[0] = area2[n];
-        on_any
     }
 }
 

@@ -8,7 +8,8 @@ mod block;
 mod gradient;
 
 use super::formulas::{
-    corner, offset, segment, CornerData, CornerWeight, Offset, SegmentTerms, WithCornerWeight,
+    corner, offset, segment, CornerData, CornerWeight, Offset, SegmentForm, SegmentTerms, Values,
+    WithCornerWeight,
 };
 use super::{Offsets, PlanarParams, Segment};
 use crate::kernel;
@@ -300,7 +301,9 @@ impl<T: Real> WithCornerWeight<T> for OnePoint<'_, T> {
             r: &r[2..n + 2],
         };
         let tau = ring.params.on_facet;
-        if v.segments(s, t, tau, [&mut *inv_d, &mut *area2]).any() {
+        if v.segments::<_, Values>(s, t, tau, [&mut *inv_d, &mut *area2])
+            .any()
+        {
             let k = (0..n)
                 .find(|&k| v.segment(k, s.at(k), t.at(k)).on(tau))
                 .unwrap_or(0);
@@ -354,7 +357,7 @@ impl<T: Real> View<'_, T> {
     /// shifted by one (index `k + 1` holds segment `k`, index 0 segment `n - 1`); where the
     /// point is on a segment.
     #[inline(always)]
-    fn segments<V: Num<Scalar = T>>(
+    fn segments<V: Num<Scalar = T>, F: SegmentForm<T, V>>(
         &self,
         s: Offsets<'_, V>,
         t: Offsets<'_, V>,
@@ -366,10 +369,11 @@ impl<T: Real> View<'_, T> {
         {
             let (inv_d1, area1) = (&mut inv_d[1..=n], &mut area2[1..=n]);
             for k in 0..n {
-                let terms = self.segment(k, s.at(k), t.at(k));
-                on_any = on_any | terms.on(tau);
-                inv_d1[k] = terms.inv_d();
-                area1[k] = terms.a2;
+                let (on, inv, a2) =
+                    F::parts(s.at(k), t.at(k), self.ex[k], self.ey[k], self.len[k], tau);
+                on_any = on_any | on;
+                inv_d1[k] = inv;
+                area1[k] = a2;
             }
         }
         inv_d[0] = inv_d[n];
