@@ -350,7 +350,8 @@ impl<T: Real, const N: usize> Sweeps<'_, T, N> {
     }
 
     /// The second sweep, from the centred weights: every vertex's sum of its three corners'
-    /// contributions, `(w_v, grad w_v)`, into `rows` as soon as it is complete.
+    /// contributions, `(w_v, grad w_v)`, normalized into `rows` (its cached buffer) as soon
+    /// as it is complete; [`Rows::write`] writes them out after the sweep.
     #[inline(always)]
     fn terms(
         &self,
