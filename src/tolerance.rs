@@ -38,6 +38,19 @@ pub(crate) fn gradient_near<T: Real>() -> T {
     cast::<T>(1e-3)
 }
 
+/// `2e-2 max(1, beta)` (a distance, in units of the shape's size): the family's gradients at a
+/// point this close to a vertex take the form that stays accurate next to the boundary
+/// (`family::gradient_near`), with every `d` measured from the vertex nearest to the point.
+/// Measured from a fixed vertex of each facet, the facets' `d` are those of points that differ
+/// by the rounding of `x - v` (about `eps` times the size); near a vertex, where the gradients
+/// turn with the direction, that costs about `beta eps / r` at distance `r`: swept over 3D to 5D
+/// shapes, up to `8e-14` at `5e-3` and `1.5e-13` at `1.5e-3` (`beta = 3`), `2e-14` at `5e-2`.
+/// With the boundary's form from here, at most `3e-15` inside and `2e-14` just outside.
+#[inline]
+pub(crate) fn gradient_near_vertex<T: Real>(beta: T) -> T {
+    cast::<T>(2e-2) * beta.max(T::one())
+}
+
 /// `1e-6` (a value of `d`, in units of the shape's size): where some facet's `d` is at most
 /// this, the family measures every height and in-plane distance from the vertex of its facet,
 /// face or ridge nearest to the point (`YanSchaefer::per_point_local`) instead of from a fixed

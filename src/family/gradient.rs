@@ -175,8 +175,8 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
     /// The points whose gradients take the boundary's form with nearest-vertex origins
     /// ([`Self::gradients_near_point`]): some `d` within [`tolerance::local_origins`] (where
     /// the values take them too), [`Self::needs_near_form`], or a vertex within
-    /// [`tolerance::gradient_near`] (measured from a fixed vertex of each facet, `d` and its
-    /// gradient there lose `eps / r` at distance `r` from a vertex: `4e-13` at `1e-3`). The
+    /// [`tolerance::gradient_near_vertex`] (measured from a fixed vertex of each facet, `d` and
+    /// its gradient there lose about `beta eps / r` at distance `r` from a vertex). The
     /// points only near a facet's inside keep the centred form, accurate there at any
     /// distance. The one-point path and the block kernels decide with this, alike.
     #[inline(always)]
@@ -198,7 +198,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             }
             rmin = rmin.min(r2);
         }
-        let near = tolerance::gradient_near::<T>() * far;
+        let near = tolerance::gradient_near_vertex(self.beta) * far;
         dmin.le(V::splat(self.local_origins * far))
             | self.needs_near_form(s, far)
             | rmin.le(V::splat(near * near))
@@ -253,18 +253,22 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         }
         let far = self.far_factor(x)?;
         let scratch = workspace.duals(self.gradient_data_len());
+        // The per-point quantities first: the points that take the boundary's form need
+        // nothing more of this pass.
+        let (mut s, rest) = self.point_data(scratch);
+        let xd: [Dual<T, N>; N] = std::array::from_fn(|c| Dual::variable(x[c], c));
+        let (at_vertex, dmin) = self.per_point(xd, &mut s, far);
+        if at_vertex || dmin.v <= self.on_facet * far || self.takes_near_form(&s, far) {
+            return self.gradients_near_point(x, workspace, out, gradients);
+        }
+        let (weights, log_d, acc) = self.gradient_parts(rest);
         let mut error = None;
         let custom = |pair: usize| self.custom_gradient(pair, x, &mut error);
-        let (snap, total) =
-            self.gradient_pass(x.data.0[0], scratch, Scaling::Rescaled, far, custom);
+        self.gradient_weights(&s, weights, log_d, Scaling::Rescaled, custom);
         if let Some(e) = error {
             return Err(e);
         }
-        let (s, rest) = self.point_data(scratch);
-        if snap || self.takes_near_form(&s, far) {
-            return self.gradients_near_point(x, workspace, out, gradients);
-        }
-        let (_, _, acc) = self.gradient_parts(rest);
+        let total = self.sweep(&s, &mut &*weights, acc);
         let values_ok = normalize_values(acc, total, out, far);
         if values_ok && normalize_gradients(acc, total, gradients, far) {
             return Ok(());
@@ -318,7 +322,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             let custom = |pair: usize| self.custom_gradient(pair, &at, &mut None);
             total = self.gradient_weights(&s, weights, log_d, Scaling::Log(lmax), custom);
         }
-        let near = tolerance::gradient_near::<T>();
+        let near = tolerance::gradient_near_vertex(self.beta);
         if self.gradients_near(&s, weights, total, near, gradients) {
             return Ok(());
         }

@@ -71,31 +71,64 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
     /// The face common to the active facets with `d <= near`, nearest first, as many of them
     /// as have one (`None` if no facet is that near), with the projection of the point onto
     /// it. (Next to a vertex of a 5D cross-polytope its 16 facets are within `1e-9` and a
-    /// facet without it within `1e-3`: the face is the vertex.)
+    /// facet without it within `1e-3`: the face is the vertex.) A facet is left out, with the
+    /// farther ones, if the face it leaves is farther than `near` from the point: the linear
+    /// forms `grad V . (x - x0)` lose about `eps |x - x0| / d_min`. (Next to an edge of an open
+    /// 5D cross-polytope, `1e-11` from one end, a facet `1e-3` away holding only the other end
+    /// left that end as the face: `x - x0` of `0.24` against `d` of `4e-15`, and the identities
+    /// were off by `1e-5`.)
     fn reference(&self, s: &PointData<'_, Dual<T, N>, N>, near: T) -> Option<Reference<T, N>> {
         let mut order: Vec<usize> = (0..s.d.len()).filter(|&f| s.d[f].v <= near).collect();
         order.sort_by(|&a, &b| s.d[a].v.partial_cmp(&s.d[b].v).unwrap_or(Ordering::Equal));
-        let mut common: Option<Vec<usize>> = None;
+        let mut best: Option<Reference<T, N>> = None;
         for f in order {
             let facet = &self.geometry.facets[f].vertices;
-            let next: Vec<usize> = match &common {
+            let next: Vec<usize> = match &best {
                 None => facet.to_vec(),
-                Some(c) => c.iter().copied().filter(|v| facet.contains(v)).collect(),
+                Some(e) => e
+                    .vertices
+                    .iter()
+                    .copied()
+                    .filter(|v| facet.contains(v))
+                    .collect(),
             };
             if next.is_empty() {
                 break;
             }
-            common = Some(next);
+            if best
+                .as_ref()
+                .is_some_and(|e| e.vertices.len() == next.len())
+            {
+                continue;
+            }
+            let candidate = self.projection(s, next);
+            let away = candidate
+                .across
+                .iter()
+                .fold(T::zero(), |a, c| a + *c * *c)
+                .sqrt();
+            if best.is_some() && away > near {
+                break;
+            }
+            best = Some(candidate);
         }
-        let vertices = common?;
+        best
+    }
+
+    /// The face with `vertices` and the projection of the point onto its affine hull.
+    fn projection(
+        &self,
+        s: &PointData<'_, Dual<T, N>, N>,
+        vertices: Vec<usize>,
+    ) -> Reference<T, N> {
         let e0 = vertices[0];
         let diff0: Point<T, N> = Point::from(s.diffs[e0].map(|d| d.v));
         if vertices.len() == 1 {
-            return Some(Reference {
+            return Reference {
                 vertices,
                 bary: vec![T::one()],
                 across: diff0.data.0[0],
-            });
+            };
         }
         // An orthonormal basis of the face's directions (the first k columns of Q) and of the
         // directions across it (the others).
@@ -123,11 +156,11 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         }
         let mut bary = vec![T::one() - t.iter().fold(T::zero(), |a, b| a + *b)];
         bary.extend(t);
-        Some(Reference {
+        Reference {
             vertices,
             bary,
             across: across.data.0[0],
-        })
+        }
     }
 
     /// The gradients at a point next to the boundary (see the module), from the dual
@@ -200,11 +233,11 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             }
             out
         };
+        let pairs: Vec<_> = self.geometry.pairs.iter().map(terms).collect();
         // lambda - b, accurately.
         let mut dl = vec![T::zero(); n];
-        for (p, w) in self.geometry.pairs.iter().zip(weights) {
-            let t = terms(p);
-            for &(j, _, _, delta) in &t {
+        for ((p, w), t) in self.geometry.pairs.iter().zip(weights).zip(&pairs) {
+            for &(j, _, _, delta) in t {
                 dl[j] += w.v * delta;
             }
             for (k, &v) in e.vertices.iter().enumerate() {
@@ -220,13 +253,12 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         let mut held = vec![[T::zero(); N]; n];
         let mut u_all = [T::zero(); N];
         let mut without = vec![[T::zero(); N]; e.vertices.len()];
-        for (p, w) in self.geometry.pairs.iter().zip(weights) {
-            let t = terms(p);
+        for ((p, w), t) in self.geometry.pairs.iter().zip(weights).zip(&pairs) {
             let vol = p.volume_weight;
             for k in 0..N {
                 u_all[k] += w.g[k] * vol;
             }
-            for &(j, _, grad, delta) in &t {
+            for &(j, _, grad, delta) in t {
                 let m = delta - dl[j] * vol;
                 for k in 0..N {
                     g[j][k] += w.g[k] * m + w.v * grad[k];

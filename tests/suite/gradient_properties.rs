@@ -674,3 +674,105 @@ fn on_boundary_exactly_on_facets_and_at_vertices() {
     simplex_facets::<3>();
     simplex_facets::<4>();
 }
+
+/// The worst identity residual over `seeds` shapes from `make` and five random vertices each,
+/// at distance `r` from the vertex (in a direction at least 0.1 in cosine off its facets).
+fn worst_identities_near_vertices<const N: usize>(
+    make: impl Fn(u64) -> ControlShape<f64, N>,
+    beta: f64,
+    r: f64,
+    seeds: u64,
+) -> f64 {
+    let mut worst = 0.0f64;
+    for seed in 0..seeds {
+        let shape = make(seed);
+        let coords = YanSchaefer::new(shape.clone(), beta, Weighting::Unit).unwrap();
+        let v = shape.vertices();
+        let mut rng = Rng(seed * 7 + 1);
+        for _ in 0..5 {
+            let p = (rng.next_u64() % v.len() as u64) as usize;
+            let around: Vec<Point<f64, N>> = shape
+                .facets()
+                .iter()
+                .zip(normals(&shape))
+                .filter(|(g, _)| g.contains(&p))
+                .map(|(_, n)| n)
+                .collect();
+            if around.is_empty() {
+                continue;
+            }
+            let x = v[p] + transverse(&[v[p]], &around, &mut rng, 0.1) * r;
+            let (_, g) = with_gradients(&coords, &x).unwrap();
+            let (sum, linear) = identity_residuals(v, &g);
+            worst = worst.max(sum).max(linear);
+        }
+    }
+    worst
+}
+
+/// The identities to [`IDENTITY_TOL`] from `1e-3` to `0.3` of a vertex in 3D to 5D, `beta` 1
+/// to 3: where the gradients turn with the direction and several facets are near, `d`
+/// measured from fixed vertices lost `beta eps / r` (`1.5e-13` at `3e-3` from an octahedron's
+/// vertex, `beta = 3`; `1.04e-13` at `1e-2`, `beta = 2`, found by the proptests above).
+#[test]
+fn identities_hold_from_1e_3_to_0_3_of_a_vertex() {
+    let mut failures = Vec::new();
+    for beta in [1.0, 2.0, 3.0] {
+        for r in [0.3, 0.1, 0.03, 0.01, 0.003, 0.001] {
+            let worst = [
+                (
+                    "octahedron",
+                    worst_identities_near_vertices(|s| topology_3d(1, s), beta, r, 12),
+                ),
+                (
+                    "dented cube",
+                    worst_identities_near_vertices(|s| topology_3d(0, s), beta, r, 12),
+                ),
+                (
+                    "three fins",
+                    worst_identities_near_vertices(|s| topology_3d(3, s), beta, r, 12),
+                ),
+                (
+                    "4D cross",
+                    worst_identities_near_vertices(|s| topology_nd::<4>(1, s), beta, r, 6),
+                ),
+                (
+                    "4D simplex",
+                    worst_identities_near_vertices(|s| topology_nd::<4>(0, s), beta, r, 6),
+                ),
+                (
+                    "5D open cross",
+                    worst_identities_near_vertices(|s| topology_nd::<5>(2, s), beta, r, 3),
+                ),
+            ];
+            for (name, w) in worst {
+                if w > IDENTITY_TOL {
+                    failures.push(format!("{name}, beta {beta}, {r} from a vertex: {w:e}"));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Next to an edge of an open 5D cross-polytope, `1e-11` from one end (found by the proptests
+/// above): the boundary's form took the edge's far end as the face, and the identities were
+/// off by `1.5e-5`.
+#[test]
+fn identities_hold_next_to_an_edge_end_of_an_open_5d_cross_polytope() {
+    let shape = topology_nd::<5>(2, 17869188729668858851);
+    let coords = YanSchaefer::new(shape.clone(), 1.0, Weighting::Unit).unwrap();
+    let x = Point::from([
+        1.0634129384736815,
+        -0.0565704008562148,
+        0.007446140287163521,
+        -0.08758360202671797,
+        -0.0721963650315221,
+    ]);
+    let (_, g) = with_gradients(&coords, &x).unwrap();
+    let (sum, linear) = identity_residuals(shape.vertices(), &g);
+    assert!(
+        sum <= IDENTITY_TOL && linear <= IDENTITY_TOL,
+        "{sum:e} {linear:e}"
+    );
+}
