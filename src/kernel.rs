@@ -85,19 +85,26 @@ where
 
 /// A kernel that evaluates the coordinates and their gradients at [`LANES`] points at once.
 pub(crate) trait GradientKernel<T: Real, const N: usize> {
-    /// The scratch [`GradientKernel::gradient_block`] needs.
+    /// The scratch [`GradientKernel::gradient_block`] needs, in duals.
     fn gradient_scratch_len(&self) -> usize;
 
+    /// The scratch in lanes it needs besides (for a value kernel that gives the values: 0 if
+    /// the gradient pass gives them itself).
+    fn value_scratch_len(&self) -> usize {
+        0
+    }
+
     /// The coordinates at `x[i]` into `rows[i]` and their gradients into `grads[i]` (`n` and
-    /// `n * N` values, as one-point evaluation writes them), using `scratch`. Returns a bit
-    /// mask of the lanes the caller must evaluate one by one. `#[inline(always)]`, as
-    /// [`BlockKernel::evaluate_block`].
+    /// `n * N` values, as one-point evaluation writes them), using `scratch` and `values`.
+    /// Returns a bit mask of the lanes the caller must evaluate one by one.
+    /// `#[inline(always)]`, as [`BlockKernel::evaluate_block`].
     fn gradient_block(
         &self,
         x: &[Point<T, N>; LANES],
         rows: [&mut [T]; LANES],
         grads: [&mut [T]; LANES],
         scratch: &mut [Dual<Lanes<T>, N>],
+        values: &mut [Lanes<T>],
     ) -> u32;
 }
 
@@ -124,6 +131,8 @@ where
     let mut scratch = std::mem::take(&mut workspace.dual_lanes);
     let zero = Dual::new(Lanes::zero(), [Lanes::zero(); N]);
     scratch.resize(kernel.gradient_scratch_len(), zero);
+    let mut values = std::mem::take(&mut workspace.lanes);
+    values.resize(kernel.value_scratch_len(), Lanes::zero());
     let result = pulp::Arch::new().dispatch(GradientRows {
         kernel,
         n,
@@ -131,11 +140,13 @@ where
         out: &mut *out,
         gradients: &mut *gradients,
         scratch: &mut scratch,
+        values: &mut values,
         single: |i: usize, row: &mut [T], grad: &mut [T]| {
             coords.evaluate_with_gradients(&points[i], workspace, row, grad)
         },
     });
     workspace.dual_lanes = scratch;
+    workspace.lanes = values;
     let done = result?;
     gradients_each(
         coords,
@@ -163,7 +174,25 @@ pub(crate) fn write_gradient_rows<T: Real, const N: usize>(
     usable: LaneMask,
 ) -> u32 {
     pulp::Arch::new().dispatch(GradientRowsOut {
-        rows,
+        rows: Some(rows),
+        grads,
+        acc,
+        total,
+        usable,
+    })
+}
+
+/// [`write_gradient_rows`] for the gradients only (the rows hold the values already, from a
+/// value kernel).
+#[inline(never)]
+pub(crate) fn write_gradients_only<T: Real, const N: usize>(
+    grads: [&mut [T]; LANES],
+    acc: &[Dual<Lanes<T>, N>],
+    total: Dual<Lanes<T>, N>,
+    usable: LaneMask,
+) -> u32 {
+    pulp::Arch::new().dispatch(GradientRowsOut {
+        rows: None,
         grads,
         acc,
         total,
@@ -173,7 +202,7 @@ pub(crate) fn write_gradient_rows<T: Real, const N: usize>(
 
 /// [`write_gradient_rows`] as an operation for `pulp`'s dispatch.
 struct GradientRowsOut<'a, 'r, T, const N: usize> {
-    rows: [&'r mut [T]; LANES],
+    rows: Option<[&'r mut [T]; LANES]>,
     grads: [&'r mut [T]; LANES],
     acc: &'a [Dual<Lanes<T>, N>],
     total: Dual<Lanes<T>, N>,
@@ -199,7 +228,7 @@ impl<T: Real, const N: usize> pulp::WithSimd for GradientRowsOut<'_, '_, T, N> {
 /// The body of [`write_gradient_rows`].
 #[inline(always)]
 fn gradient_rows_out<T: Real, const N: usize>(
-    mut rows: [&mut [T]; LANES],
+    mut rows: Option<[&mut [T]; LANES]>,
     mut grads: [&mut [T]; LANES],
     acc: &[Dual<Lanes<T>, N>],
     total: Dual<Lanes<T>, N>,
@@ -209,7 +238,7 @@ fn gradient_rows_out<T: Real, const N: usize>(
     let mut finite = LaneMask::splat(true);
     let value = |v: usize, l: Lanes<T>| {
         finite = finite & l.is_finite();
-        for (i, row) in rows.iter_mut().enumerate() {
+        for (i, row) in rows.iter_mut().flatten().enumerate() {
             if write & (1 << i) != 0 {
                 if let Some(o) = row.get_mut(v) {
                     *o = l.0[i];
@@ -252,6 +281,7 @@ struct GradientRows<'a, K, T: Real, const N: usize, F> {
     out: &'a mut [T],
     gradients: &'a mut [T],
     scratch: &'a mut [Dual<Lanes<T>, N>],
+    values: &'a mut [Lanes<T>],
     single: F,
 }
 
@@ -272,6 +302,7 @@ where
             out,
             gradients,
             scratch,
+            values,
             mut single,
         } = self;
         if n == 0 {
@@ -288,7 +319,8 @@ where
             let mut split = grads.chunks_exact_mut(n * N);
             let block_grads = std::array::from_fn(|_| split.next().unwrap_or_default());
             let x: [Point<T, N>; LANES] = std::array::from_fn(|i| pts[i]);
-            let redo = kernel.gradient_block(&x, block_rows, block_grads, scratch) & ALL_LANES;
+            let redo =
+                kernel.gradient_block(&x, block_rows, block_grads, scratch, values) & ALL_LANES;
             if redo != 0 {
                 let pairs = rows.chunks_exact_mut(n).zip(grads.chunks_exact_mut(n * N));
                 for (i, (row, grad)) in pairs.enumerate() {

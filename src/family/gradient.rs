@@ -442,6 +442,7 @@ impl<T: Real, const N: usize> GradientKernel<T, N> for YanSchaefer<T, N> {
         rows: [&mut [T]; LANES],
         grads: [&mut [T]; LANES],
         scratch: &mut [Dual<Lanes<T>, N>],
+        _: &mut [Lanes<T>],
     ) -> u32 {
         let nv = self.shape.vertices().len();
         let mut redo = kernel::unusable_lanes(x, &rows, nv);

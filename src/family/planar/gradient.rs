@@ -128,6 +128,7 @@ impl<T: Real, const N: usize> GradientKernel<T, N> for Planar<T> {
         rows: [&mut [T]; LANES],
         grads: [&mut [T]; LANES],
         scratch: &mut [Dual<Lanes<T>, N>],
+        _: &mut [Lanes<T>],
     ) -> u32 {
         let n = self.px.len();
         let mut redo = kernel::unusable_lanes(x, &rows, n);

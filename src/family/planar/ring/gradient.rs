@@ -233,6 +233,7 @@ impl<T: Real, const N: usize> GradientKernel<T, N> for Ring<T> {
         rows: [&mut [T]; LANES],
         grads: [&mut [T]; LANES],
         scratch: &mut [Dual<Lanes<T>, N>],
+        _: &mut [Lanes<T>],
     ) -> u32 {
         let n = self.n;
         let mut redo = kernel::unusable_lanes(x, &rows, n);
