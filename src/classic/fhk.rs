@@ -6,7 +6,7 @@ use super::{
 };
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
-use crate::kernel::{self, run_blocks, BlockKernel, BlockRows, RowSink};
+use crate::kernel::{self, run_blocks, run_gradient_blocks, BlockKernel, BlockRows, RowSink};
 use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
 use crate::located::Location;
 use crate::num::{reciprocals, Num, ProductRange};
@@ -704,6 +704,19 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
         out: &mut [T],
     ) -> Result<(), EvalError> {
         run_blocks(self, self, points, workspace, out)
+    }
+
+    /// The coordinates and their gradients at many points, equal bit for bit to
+    /// [`evaluate_with_gradients`](Self::evaluate_with_gradients) at each, four at a time (the
+    /// values by the value kernel, the gradients in lanes by the one-point path's formulas).
+    fn gradient_rows(
+        &self,
+        points: &[Point<T, 2>],
+        workspace: &mut Workspace<T, 2>,
+        out: &mut [T],
+        gradients: &mut [T],
+    ) -> Result<(), EvalError> {
+        run_gradient_blocks(self, self, points, workspace, out, gradients)
     }
 
     /// The weights `w_i` above, in the polygon's units. [`EvalError::OnBoundary`] on an edge

@@ -1162,6 +1162,48 @@ fn classic_gradient_batches_equal_single_points_bit_for_bit() {
     batches_equal_single_points(&c, &points);
 }
 
+/// Floater–Hormann–Kós batches (their gradient kernel, four points at a time) against one point
+/// at a time, bit for bit, for alpha 0 (Wachspress), 1 (mean value), 2 (discrete harmonic)
+/// and 0.5: points inside, next to an edge from inside (1e-10), next to vertices (1e-9), and
+/// for alpha 1 and 2 outside and far away (the one-point path's far form).
+#[test]
+fn floater_hormann_kos_gradient_batches_equal_single_points_bit_for_bit() {
+    let mut rng = Rng(21);
+    for v in convex_polygons() {
+        let centre = v.iter().fold(Point::<f64, 2>::zeros(), |c, p| c + p) / v.len() as f64;
+        for alpha in [0.0, 1.0, 2.0, 0.5] {
+            let c = gbc::FloaterHormannKos::new(v.clone(), alpha).unwrap();
+            let mut points: Vec<Point<f64, 2>> = (0..61)
+                .map(|_| {
+                    let t = rng.uniform(0.0, 0.95);
+                    let k = (rng.next_u64() % v.len() as u64) as usize;
+                    let s = rng.uniform(0.0, 1.0);
+                    let edge = v[k] + (v[(k + 1) % v.len()] - v[k]) * s;
+                    centre + (edge - centre) * t
+                })
+                .collect();
+            for k in 0..v.len() {
+                let inward = (centre - v[k]).normalize();
+                points.push(v[k] + inward * 1e-9);
+                let e = v[(k + 1) % v.len()] - v[k];
+                let normal = Point::from([-e[1], e[0]]).normalize();
+                let mid = v[k] + e * 0.37;
+                let inside = if normal.dot(&(centre - mid)) > 0.0 {
+                    normal
+                } else {
+                    -normal
+                };
+                points.push(mid + inside * 1e-10);
+            }
+            if alpha >= 1.0 {
+                points.extend((0..9).map(|_| rng.point::<2>(3.0) + Point::from([4.0, 0.0])));
+                points.push(Point::from([3e7, 1e8]));
+            }
+            batches_equal_single_points(&c, &points);
+        }
+    }
+}
+
 #[test]
 fn classic_gradients_in_f32() {
     let mut rng = Rng(14);

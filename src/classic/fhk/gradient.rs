@@ -18,6 +18,11 @@
 //! divided by a power of two at the largest of them (the weights are homogeneous, so this is a
 //! common factor) so that nothing overflows.
 //!
+//! Batches run the same formulas four points at a time ([`FloaterHormannKos::scaled_weights`]
+//! and `gradient_total` are generic over [`Num`]; each lane's smallest area and its neighbour
+//! are selects), with the values from the value kernel, so they equal one point at a time bit
+//! for bit; points far away take the one-point path.
+//!
 //! Closer to a vertex than [`crate::tolerance::gradient_pull`] the gradient is that of the
 //! point in the same direction at that distance. On an edge or at a vertex:
 //! [`EvalError::OnBoundary`].
@@ -27,16 +32,58 @@ use super::{
     distance_power, doubled_area, numerator, power_of_two_below, robust_weights, spread_area,
     Robust,
 };
-use crate::classic::{gradient_differences, quotient_gradients};
+use crate::classic::{gradient_differences, pull_distance, quotient_gradients};
 use crate::coordinates::{check_gradient_query, Workspace};
 use crate::dual::Dual;
 use crate::error::EvalError;
+use crate::kernel::{self, BlockKernel, GradientKernel};
+use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
 use crate::located::Location;
 use crate::num::Num;
 use crate::power::Power;
+use crate::tolerance::largest_finite;
 use crate::{cast, Point, Real};
 
-type D2<T> = Dual<T, 2>;
+type D2<V> = Dual<V, 2>;
+
+/// `d` times `s` (value and gradient), for a factor `s` that varies by lane: as
+/// [`Num::scale`] does for a scalar factor.
+#[inline(always)]
+fn times<V: Num>(d: D2<V>, s: V) -> D2<V> {
+    Dual::new(d.v * s, d.g.map(|g| g * s))
+}
+
+/// `k` as a number (the index of a vertex or an edge, lane by lane).
+#[inline(always)]
+fn index<V: Num>(k: usize) -> V {
+    V::splat(nalgebra::convert::<f64, V::Scalar>(k as f64))
+}
+
+/// The gradient pass's scratch: the differences `X - P_k` (in units `1 / unit`), their
+/// lengths, the distance powers `c_k`, the areas `A2_k` and the scaled weights.
+struct Parts<'a, V: Num> {
+    d: &'a mut [[D2<V>; 2]],
+    r: &'a mut [D2<V>],
+    c: &'a mut [D2<V>],
+    areas: &'a mut [D2<V>],
+    weights: &'a mut [D2<V>],
+}
+
+/// Splits `scratch` (`6 n` duals) into [`Parts`].
+fn parts<V: Num>(scratch: &mut [D2<V>], n: usize) -> Parts<'_, V> {
+    let (d, rest) = scratch.split_at_mut(2 * n);
+    let (d, _) = d.as_chunks_mut::<2>();
+    let (r, rest) = rest.split_at_mut(n);
+    let (c, rest) = rest.split_at_mut(n);
+    let (areas, weights) = rest.split_at_mut(n);
+    Parts {
+        d,
+        r,
+        c,
+        areas,
+        weights,
+    }
+}
 
 impl<T: Real> FloaterHormannKos<T> {
     /// The coordinates at `x` (as `evaluate`) and their gradients (see the module).
@@ -80,63 +127,102 @@ impl<T: Real> FloaterHormannKos<T> {
         } else {
             self.inv_scale
         };
-        let scratch = workspace.duals(6 * n);
-        let (d, rest) = scratch.split_at_mut(2 * n);
-        let (d, _) = d.as_chunks_mut::<2>();
-        let (r, rest) = rest.split_at_mut(n);
-        let (c, rest) = rest.split_at_mut(n);
-        let (areas, weights) = rest.split_at_mut(n);
+        let mut p = parts(workspace.duals(6 * n), n);
         for k in 0..n {
             let e = diff(k);
-            let dx = D2::new(e[0] * unit, [unit, T::zero()]);
-            let dy = D2::new(e[1] * unit, [T::zero(), unit]);
-            d[k] = [dx, dy];
-            r[k] = (dx * dx + dy * dy).sqrt();
-            c[k] = distance_power(self.power, (dx, dy));
+            p.d[k] = self.difference_duals([e[0], e[1]], unit);
         }
-        let g = &self.geometry;
-        let nearer = |i: usize, j: usize| if r[j].v < r[i].v { j } else { i };
-        // The areas from the nearer end of each edge; the smallest.
-        let mut m = 0;
-        for k in 0..n {
-            let [dx, dy] = d[nearer(k, (k + 1) % n)];
-            areas[k] = doubled_area(&g[k], (dx, dy));
-            if areas[k].v.abs() < areas[m].v.abs() {
-                m = k;
-            }
+        self.scaled_weights(&mut p);
+        let total = self.gradient_total(p.weights, p.d, unit / self.inv_scale);
+        if total.v == T::zero() || !total.v.is_finite() {
+            return Err(EvalError::Undefined);
         }
-        let (before, after) = ((m + n - 1) % n, (m + 1) % n);
-        let m2 = if areas[before].v.abs() < areas[after].v.abs() {
-            before
-        } else {
-            after
-        };
-        let scale = [m, m2];
-        // The numerators, times A2_m A2_m' / (A2_{k-1} A2_k) with the shared areas cancelled.
-        for (k, w) in weights.iter_mut().enumerate() {
-            let (p, q) = ((k + n - 1) % n, (k + 1) % n);
-            let mut value = if self.power == Power::Zero {
-                D2::splat(g[k].corner)
-            } else {
-                let [bx, by] = d[nearer(p, q)];
-                let b = spread_area(&g[k], (bx, by));
-                numerator([c[p], c[k], c[q]], [areas[p], areas[k]], b)
-            };
-            let den = [p, k];
-            for &i in scale.iter().filter(|i| !den.contains(i)) {
-                value = value * areas[i];
-            }
-            for &i in den.iter().filter(|i| !scale.contains(i)) {
-                value = value / areas[i];
-            }
-            *w = value;
-        }
-        let weights = &*weights;
-        let total = self.gradient_total(weights, d, unit / self.inv_scale)?;
-        if quotient_gradients(weights, total, gradients) {
+        if quotient_gradients(p.weights, total, gradients) {
             Ok(())
         } else {
             Err(EvalError::OutOfRange)
+        }
+    }
+
+    /// `X - P` (`e`) in units `1 / unit`, with its gradient.
+    #[inline(always)]
+    fn difference_duals<V: Num<Scalar = T>>(&self, e: [V; 2], unit: V) -> [D2<V>; 2] {
+        [
+            D2::new(e[0] * unit, [unit, V::zero()]),
+            D2::new(e[1] * unit, [V::zero(), unit]),
+        ]
+    }
+
+    /// The scaled weights of the module (with their gradients) into `p.weights`, from the
+    /// differences `p.d`, for one point (`V = T`) or four (`V = Lanes<T>`, lane by lane as one
+    /// point: the nearer ends, the smallest area and its smaller neighbour are selects).
+    #[inline(always)]
+    fn scaled_weights<V: Num<Scalar = T>>(&self, p: &mut Parts<'_, V>) {
+        let n = self.vertices.len();
+        for k in 0..n {
+            let [dx, dy] = p.d[k];
+            p.r[k] = (dx * dx + dy * dy).sqrt();
+            p.c[k] = distance_power(self.power, (dx, dy));
+        }
+        let (d, r) = (&*p.d, &*p.r);
+        let g = &self.geometry;
+        // The difference from the nearer of P_i and P_j (P_i on ties).
+        let nearer = |i: usize, j: usize| {
+            let closer = r[j].v.lt(r[i].v);
+            (
+                D2::select(closer, d[j][0], d[i][0]),
+                D2::select(closer, d[j][1], d[i][1]),
+            )
+        };
+        // The areas from the nearer end of each edge; the smallest (the first on ties).
+        let mut m = V::zero();
+        let mut smallest = V::splat(largest_finite::<T>());
+        let mut a_m = D2::zero();
+        for (k, (slot, gk)) in p.areas.iter_mut().zip(g).enumerate() {
+            let a = doubled_area(gk, nearer(k, (k + 1) % n));
+            *slot = a;
+            let below = if k == 0 {
+                <V::Mask as crate::num::Mask>::splat(true)
+            } else {
+                a.v.abs().lt(smallest)
+            };
+            smallest = V::select(below, a.v.abs(), smallest);
+            m = V::select(below, index(k), m);
+            a_m = D2::select(below, a, a_m);
+        }
+        let areas = &*p.areas;
+        // Its neighbours, and the smaller of them (the one after on ties). (m - 1 and m + 1
+        // are exact: small integers.)
+        let last = index::<V>(n - 1);
+        let before = V::select(m.eq(V::zero()), last, m - V::one());
+        let after = V::select(m.eq(last), V::zero(), m + V::one());
+        let (mut a_before, mut a_after) = (D2::zero(), D2::zero());
+        for (k, a) in areas.iter().enumerate() {
+            a_before = D2::select(before.eq(index(k)), *a, a_before);
+            a_after = D2::select(after.eq(index(k)), *a, a_after);
+        }
+        let first = a_before.v.abs().lt(a_after.v.abs());
+        let m2 = V::select(first, before, after);
+        let a_m2 = D2::select(first, a_before, a_after);
+        // The numerators, times A2_m A2_m' / (A2_{k-1} A2_k) with the shared areas cancelled
+        // (the products by A2_m, then A2_m', then the quotients by A2_{k-1}, then A2_k, each
+        // where its area is not shared).
+        for (k, w) in p.weights.iter_mut().enumerate() {
+            let (prev, next) = ((k + n - 1) % n, (k + 1) % n);
+            let mut value = if self.power == Power::Zero {
+                D2::splat(g[k].corner)
+            } else {
+                let b = spread_area(&g[k], nearer(prev, next));
+                numerator([p.c[prev], p.c[k], p.c[next]], [areas[prev], areas[k]], b)
+            };
+            let (ip, ik) = (index::<V>(prev), index::<V>(k));
+            let in_den = |i: V| i.eq(ip) | i.eq(ik);
+            let in_scale = |i: V| i.eq(m) | i.eq(m2);
+            value = D2::select(in_den(m), value, value * a_m);
+            value = D2::select(in_den(m2), value, value * a_m2);
+            value = D2::select(in_scale(ip), value, value / areas[prev]);
+            value = D2::select(in_scale(ik), value, value / areas[k]);
+            *w = value;
         }
     }
 
@@ -177,17 +263,18 @@ impl<T: Real> FloaterHormannKos<T> {
     /// path takes it): the plain sum, or where that cancels more, the moment of linear
     /// precision `sum_k w_k (P_k - C).u / |X - C|` (`C` the bounding box's centre, `u` the unit
     /// vector along `X - C`; `ratio` converts the scaled polygon's units into those of `d`).
-    /// [`EvalError::Undefined`] where it is zero (a pole).
-    fn gradient_total(
+    /// Zero at a pole (the callers' error).
+    #[inline(always)]
+    fn gradient_total<V: Num<Scalar = T>>(
         &self,
-        weights: &[D2<T>],
-        d: &[[D2<T>; 2]],
-        ratio: T,
-    ) -> Result<D2<T>, EvalError> {
-        let (mut plain, mut plain_abs) = (D2::zero(), T::zero());
+        weights: &[D2<V>],
+        d: &[[D2<V>; 2]],
+        ratio: V,
+    ) -> D2<V> {
+        let (mut plain, mut plain_abs) = (D2::zero(), V::zero());
         for w in weights {
             plain = plain + *w;
-            plain_abs += w.v.abs();
+            plain_abs = plain_abs + w.v.abs();
         }
         // X - C = (X - P_0) + (P_0 - C), in the units of `d`.
         let towards = |k: usize| {
@@ -195,26 +282,90 @@ impl<T: Real> FloaterHormannKos<T> {
             [v.px - self.centre.0, v.py - self.centre.1]
         };
         let c0 = towards(0);
-        let ex = d[0][0] + D2::splat(c0[0] * ratio);
-        let ey = d[0][1] + D2::splat(c0[1] * ratio);
+        let ex = d[0][0] + D2::new(V::splat(c0[0]) * ratio, [V::zero(); 2]);
+        let ey = d[0][1] + D2::new(V::splat(c0[1]) * ratio, [V::zero(); 2]);
         let distance = (ex * ex + ey * ey).sqrt();
-        let mut total = plain;
-        if distance.v > T::zero() && distance.v.is_finite() {
-            let (ux, uy) = (ex / distance, ey / distance);
-            let (mut moment, mut moment_abs) = (D2::zero(), T::zero());
-            for (k, w) in weights.iter().enumerate() {
-                let c = towards(k);
-                let t = *w * (ux.scale(c[0]) + uy.scale(c[1]));
-                moment = moment + t;
-                moment_abs += t.v.abs();
-            }
-            if moment_abs * plain.v.abs() < plain_abs * moment.v.abs() {
-                total = moment.scale(ratio) / distance;
+        let (ux, uy) = (ex / distance, ey / distance);
+        let (mut moment, mut moment_abs) = (D2::zero(), V::zero());
+        for (k, w) in weights.iter().enumerate() {
+            let c = towards(k);
+            let t = *w * (ux.scale(c[0]) + uy.scale(c[1]));
+            moment = moment + t;
+            moment_abs = moment_abs + t.v.abs();
+        }
+        let valid = distance.v.gt(V::zero()) & distance.v.is_finite();
+        let better = (moment_abs * plain.v.abs()).lt(plain_abs * moment.v.abs());
+        D2::select(valid & better, times(moment, ratio) / distance, plain)
+    }
+}
+
+/// The gradients of [`FloaterHormannKos::gradients`] for [`LANES`] points at once: the values
+/// from the value kernel ([`BlockKernel::evaluate_block`], so the rows equal `evaluate`'s),
+/// the scaled weights and `W` through the one-point path's generic formulas lane by lane, and
+/// its quotient rule; lanes the value kernel hands back, far away (beyond twice the diagonal,
+/// [`FloaterHormannKos::far_gradients`]), within [`pull_distance`] of a vertex, at a pole or
+/// out of range are handed back.
+impl<T: Real> GradientKernel<T, 2> for FloaterHormannKos<T> {
+    fn gradient_scratch_len(&self) -> usize {
+        6 * self.vertices.len()
+    }
+
+    fn value_scratch_len(&self) -> usize {
+        self.block_scratch_len()
+    }
+
+    #[inline(always)]
+    fn gradient_block(
+        &self,
+        x: &[Point<T, 2>; LANES],
+        mut rows: [&mut [T]; LANES],
+        grads: [&mut [T]; LANES],
+        scratch: &mut [D2<Lanes<T>>],
+        values: &mut [Lanes<T>],
+    ) -> u32 {
+        let n = self.vertices.len();
+        let mut redo = self.evaluate_block(x, rows.each_mut().map(|r| &mut **r), values);
+        for (i, g) in grads.iter().enumerate() {
+            if g.len() != 2 * n {
+                redo |= 1 << i;
             }
         }
-        if total.v == T::zero() || !total.v.is_finite() {
-            return Err(EvalError::Undefined);
+        if redo == ALL_LANES || scratch.len() != 6 * n {
+            return ALL_LANES;
         }
-        Ok(total)
+        let px = Lanes(x.map(|p| p[0]));
+        let py = Lanes(x.map(|p| p[1]));
+        // The largest and smallest coordinate difference (in the scaled polygon's units).
+        let mut largest = Lanes::zero();
+        let mut smallest = Lanes::splat(largest_finite::<T>());
+        for v in &self.vertices {
+            let (dx, dy) = (px - Lanes::splat(v[0]), py - Lanes::splat(v[1]));
+            let m = dx.abs().max(dy.abs()).scale(self.inv_scale);
+            largest = largest.max(m);
+            smallest = smallest.min(m);
+        }
+        let mut unit = Lanes::splat(self.inv_scale);
+        for (i, p) in x.iter().enumerate() {
+            let (xs, ys) = (p[0] * self.inv_scale, p[1] * self.inv_scale);
+            let (cx, cy) = (xs - self.centre.0, ys - self.centre.1);
+            let l = largest.0[i];
+            if cx.hypot(cy) > cast::<T>(2.0) * self.diagonal || !l.is_finite() {
+                redo |= 1 << i;
+            } else if l > T::one() {
+                unit.0[i] = self.inv_scale / power_of_two_below(l);
+            }
+        }
+        redo |= smallest.lt(Lanes::splat(pull_distance::<T>())).bits();
+        if redo == ALL_LANES {
+            return ALL_LANES;
+        }
+        let mut p = parts(scratch, n);
+        for (d, v) in p.d.iter_mut().zip(&self.vertices) {
+            *d = self.difference_duals([px - Lanes::splat(v[0]), py - Lanes::splat(v[1])], unit);
+        }
+        self.scaled_weights(&mut p);
+        let total = self.gradient_total(p.weights, p.d, unit / Lanes::splat(self.inv_scale));
+        let usable = !LaneMask::from_bits(redo) & !total.v.eq(Lanes::zero()) & total.v.is_finite();
+        redo | kernel::write_gradients_only(grads, p.weights, total, usable)
     }
 }
