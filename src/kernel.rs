@@ -225,7 +225,7 @@ impl<T: Real, const N: usize> pulp::WithSimd for GradientRowsOut<'_, '_, T, N> {
     }
 }
 
-/// The body of [`write_gradient_rows`].
+/// The body of [`write_gradient_rows`] (and, without `rows`, of [`write_gradients_only`]).
 #[inline(always)]
 fn gradient_rows_out<T: Real, const N: usize>(
     mut rows: Option<[&mut [T]; LANES]>,

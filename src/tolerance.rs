@@ -38,17 +38,20 @@ pub(crate) fn gradient_near<T: Real>() -> T {
     cast::<T>(1e-3)
 }
 
-/// `2e-2 max(1, beta)` (a distance, in units of the shape's size): the family's gradients at a
-/// point this close to a vertex take the form that stays accurate next to the boundary
-/// (`family::gradient_near`), with every `d` measured from the vertex nearest to the point.
+/// `2e-2 min(max(1, beta), 3)` (a distance, in units of the shape's size): the generic path's
+/// gradients at a point this close to a vertex take the form that stays accurate next to the
+/// boundary (`family::gradient_near`), with every `d` measured from the vertex nearest to the
+/// point; that form takes facets with `d` up to this into its face. (The 2D fast paths hand
+/// points to it within [`gradient_near`] of a vertex.)
 /// Measured from a fixed vertex of each facet, the facets' `d` are those of points that differ
 /// by the rounding of `x - v` (about `eps` times the size); near a vertex, where the gradients
 /// turn with the direction, that costs about `beta eps / r` at distance `r`: swept over 3D to 5D
 /// shapes, up to `8e-14` at `5e-3` and `1.5e-13` at `1.5e-3` (`beta = 3`), `2e-14` at `5e-2`.
-/// With the boundary's form from here, at most `3e-15` inside and `2e-14` just outside.
+/// With the boundary's form from here, at most `3e-15` inside and `2e-14` just outside. (Capped
+/// at `beta = 3`: for large `beta` it would take in most of the shape.)
 #[inline]
 pub(crate) fn gradient_near_vertex<T: Real>(beta: T) -> T {
-    cast::<T>(2e-2) * beta.max(T::one())
+    cast::<T>(2e-2) * beta.max(T::one()).min(cast::<T>(3.0))
 }
 
 /// `1e-6` (a value of `d`, in units of the shape's size): where some facet's `d` is at most

@@ -72,14 +72,19 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
     /// as have one (`None` if no facet is that near), with the projection of the point onto
     /// it. (Next to a vertex of a 5D cross-polytope its 16 facets are within `1e-9` and a
     /// facet without it within `1e-3`: the face is the vertex.) A facet is left out, with the
-    /// farther ones, if the face it leaves is farther than `near` from the point: the linear
-    /// forms `grad V . (x - x0)` lose about `eps |x - x0| / d_min`. (Next to an edge of an open
-    /// 5D cross-polytope, `1e-11` from one end, a facet `1e-3` away holding only the other end
-    /// left that end as the face: `x - x0` of `0.24` against `d` of `4e-15`, and the identities
-    /// were off by `1e-5`.)
+    /// farther ones, if the face it leaves is farther from the point than `1e-3` and than
+    /// `1e3 d_min` (the nearest facet's `d`): the linear forms `grad V . (x - x0)` lose about
+    /// `eps |x - x0| / d_min`. (Next to an edge of an open 5D cross-polytope, `1e-11` from one
+    /// end, a facet `1e-3` away holding only the other end left that end as the face: `x - x0`
+    /// of `0.24` against `d` of `4e-15`, and the identities were off by `1e-5`; `1e-12` off an
+    /// edge of the dented cube and `3e-3` from its end, that end as the face cost `1.4e-12`.)
     fn reference(&self, s: &PointData<'_, Dual<T, N>, N>, near: T) -> Option<Reference<T, N>> {
         let mut order: Vec<usize> = (0..s.d.len()).filter(|&f| s.d[f].v <= near).collect();
         order.sort_by(|&a, &b| s.d[a].v.partial_cmp(&s.d[b].v).unwrap_or(Ordering::Equal));
+        // How far the face may be from the point: `1e-3` ([`tolerance::gradient_near`]), or
+        // further if the nearest facet is not much nearer than that.
+        let dmin = s.d[*order.first()?].v;
+        let reach = tolerance::gradient_near::<T>().max(nalgebra::convert::<f64, T>(1e3) * dmin);
         let mut best: Option<Reference<T, N>> = None;
         for f in order {
             let facet = &self.geometry.facets[f].vertices;
@@ -107,7 +112,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
                 .iter()
                 .fold(T::zero(), |a, c| a + *c * *c)
                 .sqrt();
-            if best.is_some() && away > near {
+            if best.is_some() && away > reach {
                 break;
             }
             best = Some(candidate);

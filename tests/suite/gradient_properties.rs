@@ -755,6 +755,55 @@ fn identities_hold_from_1e_3_to_0_3_of_a_vertex() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
+/// The identities `1e-12` off an edge and `3e-3` to `1e-2` along it from one end, in 3D (the
+/// boundary's form must keep the edge as its face there: the vertex, with `x - x0` of the
+/// distance along the edge against `d` of about `1e-24`, would lose every digit).
+#[test]
+fn identities_hold_next_to_an_edge_near_its_end() {
+    let mut failures = Vec::new();
+    for (name, kind) in [("octahedron", 1), ("dented cube", 0), ("three fins", 3)] {
+        for seed in 0..6u64 {
+            let shape = topology_3d(kind, seed);
+            let v = shape.vertices();
+            let facets = shape.facets();
+            let normals = normals(&shape);
+            for beta in [1.0, 3.0] {
+                let coords = YanSchaefer::new(shape.clone(), beta, Weighting::Unit).unwrap();
+                for (f, facet) in facets.iter().enumerate().take(4) {
+                    let (a, b) = (facet[0], facet[1]);
+                    // The facets on the edge (a, b): off the edge along their normals' sum.
+                    let mut off = Point::<f64, 3>::zeros();
+                    for (g, n) in facets.iter().zip(&normals) {
+                        if g.contains(&a) && g.contains(&b) {
+                            off += n;
+                        }
+                    }
+                    let off = if off.norm() > 1e-3 {
+                        off.normalize()
+                    } else {
+                        normals[f]
+                    };
+                    let along = (v[b] - v[a]).normalize();
+                    for r in [3e-3, 1e-2] {
+                        for side in [1.0, -1.0] {
+                            let x = v[a] + along * r + off * (side * 1e-12);
+                            let (_, g) = with_gradients(&coords, &x).unwrap();
+                            let (sum, linear) = identity_residuals(v, &g);
+                            if sum.max(linear) > IDENTITY_TOL {
+                                failures.push(format!(
+                                    "{name} seed {seed} beta {beta} edge ({a}, {b}) at {r}: {:e}",
+                                    sum.max(linear)
+                                ));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
 /// Next to an edge of an open 5D cross-polytope, `1e-11` from one end (found by the proptests
 /// above): the boundary's form took the edge's far end as the face, and the identities were
 /// off by `1.5e-5`.
