@@ -64,10 +64,25 @@ pub(crate) fn facet_height_and_d<'a, T: Real, V: Num<Scalar = T> + 'a, const N: 
     diff: impl Fn(usize) -> &'a [V; N],
     rho: impl Fn(usize) -> V,
 ) -> (V, V) {
-    let h = dot(&facet.normal, diff(facet.vertices[0]));
+    let references = |i: usize| facet.faces[i].reference;
+    facet_height_and_d_from(facet, facet.vertices[0], references, diff, rho)
+}
+
+/// [`facet_height_and_d`] with the height measured from the facet's vertex `origin` and face
+/// `i`'s in-plane distance from its vertex `reference(i)` (each is the same linear function
+/// from any vertex of the facet or the face, rounded relative to that vertex).
+#[inline(always)]
+pub(crate) fn facet_height_and_d_from<'a, T: Real, V: Num<Scalar = T> + 'a, const N: usize>(
+    facet: &Facet<T, N>,
+    origin: usize,
+    reference: impl Fn(usize) -> usize,
+    diff: impl Fn(usize) -> &'a [V; N],
+    rho: impl Fn(usize) -> V,
+) -> (V, V) {
+    let h = dot(&facet.normal, diff(origin));
     let mut d = V::zero();
-    for face in &facet.faces {
-        let u = dot(&face.inward, diff(face.reference));
+    for (i, face) in facet.faces.iter().enumerate() {
+        let u = dot(&face.inward, diff(reference(i)));
         let r = rho(face.ridge);
         // h (h / (rho + u)), not h^2 / (rho + u): h^2 underflows long before d does. It equals
         // rho - u <= rho; the min keeps it so where h, rounded from a far vertex, exceeds a

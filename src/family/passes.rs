@@ -10,8 +10,8 @@
 
 use super::build::Pair;
 use super::formulas::{
-    accumulate_pair, centre_distance, centre_reference, facet_height_and_d, ridge_distance,
-    smallest_product,
+    accumulate_pair, centre_distance, centre_reference, facet_height_and_d,
+    facet_height_and_d_from, ridge_distance, smallest_product,
 };
 use super::YanSchaefer;
 use crate::error::EvalError;
@@ -163,17 +163,12 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
             .zip(s.heights.iter_mut())
             .zip(s.d.iter_mut())
         {
-            let mut local = f.clone();
-            if let Some(v) = nearest(&mut f.vertices.iter().copied()) {
-                local.vertices[0] = v;
-            }
-            for (i, face) in local.faces.iter_mut().enumerate() {
+            let origin = nearest(&mut f.vertices.iter().copied()).unwrap_or(f.vertices[0]);
+            let reference = |i: usize| {
                 let others = f.vertices.iter().enumerate().filter(|(j, _)| *j != i);
-                if let Some(v) = nearest(&mut others.map(|(_, v)| *v)) {
-                    face.reference = v;
-                }
-            }
-            let (h, d) = facet_height_and_d(&local, |v| &diffs[v], |r| rho[r]);
+                nearest(&mut others.map(|(_, v)| *v)).unwrap_or(f.faces[i].reference)
+            };
+            let (h, d) = facet_height_and_d_from(f, origin, reference, |v| &diffs[v], |r| rho[r]);
             (*h_out, *d_out) = (h, d);
             dmin = dmin.min(value(d));
         }

@@ -591,6 +591,12 @@ fn mean_value_2d_gradient_batches_equal_single_points_bit_for_bit() {
         points.extend((0..5).map(|k| v[k] + Point::from([1e-9, -2e-9])));
         points.push(v[0] + Point::from([3e7, 1e8]));
         batches_equal_single_points(&c, &points);
+        // Within the pull distance of a vertex at the origin (the kernel hands these back).
+        let shifted: Vec<Point<f64, 2>> = v.iter().map(|p| p - v[0]).collect();
+        let c = MeanValue2d::new(shifted.clone()).unwrap();
+        let mut points: Vec<Point<f64, 2>> = (0..9).map(|_| rng.point::<2>(1.5)).collect();
+        points.extend([[3e-120, -1e-120], [1e-110, 2e-110], [-2e-150, 1e-150]].map(Point::from));
+        batches_equal_single_points(&c, &points);
     }
 }
 
@@ -1194,6 +1200,11 @@ fn floater_hormann_kos_gradient_batches_equal_single_points_bit_for_bit() {
                     -normal
                 };
                 points.push(mid + inside * 1e-10);
+                // Within the pull distance of a vertex at the origin (handed back by the
+                // kernel).
+                if v[k] == Point::<f64, 2>::zeros() {
+                    points.push(inward * 1e-120);
+                }
             }
             if alpha >= 1.0 {
                 points.extend((0..9).map(|_| rng.point::<2>(3.0) + Point::from([4.0, 0.0])));
