@@ -232,8 +232,11 @@ impl<V: Num, const N: usize> Num for Dual<V, N> {
     #[inline(always)]
     fn dot_separable<const M: usize>(a: &[Self::Scalar; M], b: &[Self; M]) -> Self {
         let mut v = V::zero();
-        for (a, b) in a.iter().zip(b) {
-            v = v + b.v.scale(*a);
+        if M > 0 {
+            v = b[0].v.scale(a[0]);
+            for i in 1..M {
+                v = v + b[i].v.scale(a[i]);
+            }
         }
         let g = std::array::from_fn(|k| {
             if k < M {

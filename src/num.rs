@@ -99,15 +99,19 @@ pub(crate) trait Num:
         self * Self::splat(s)
     }
 
-    /// `sum_i a[i] b[i]`, added in index order (`s + b[i].scale(a[i])` from `s = 0`), for
+    /// `sum_i a[i] b[i]`, added in index order (`s + b[i].scale(a[i])` from the first
+    /// product, 0 if `M = 0`), for
     /// `b[i]` that each depend on the `i`-th coordinate of the query point alone (the vertex
     /// differences `X - P`): a dual number's gradient is then `a[k] db[k] / dx_k` for each `k`,
     /// which it computes without the products with zeros.
     #[inline(always)]
     fn dot_separable<const M: usize>(a: &[Self::Scalar; M], b: &[Self; M]) -> Self {
-        let mut s = Self::zero();
-        for (a, b) in a.iter().zip(b) {
-            s = s + b.scale(*a);
+        if M == 0 {
+            return Self::zero();
+        }
+        let mut s = b[0].scale(a[0]);
+        for i in 1..M {
+            s = s + b[i].scale(a[i]);
         }
         s
     }

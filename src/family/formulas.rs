@@ -211,8 +211,12 @@ pub(crate) fn accumulate_pair<T: Real, V: Num<Scalar = T>, const N: usize>(
     w.scale(pair.volume_weight)
 }
 
-/// `acc[i] += term`, except where `skip` (those values are left exactly as they were).
+/// `acc[i] += term`, except where `skip` (those values are left exactly as they were: `+0`
+/// is added there, and a sum that starts at `+0` is never `-0`, so adding `+0` changes nothing;
+/// `term` itself could be `0 * inf`). The select is on the term, not on the sum: selecting the
+/// sum compiled to a masked store, from which the next pair's load of the same vertex (pairs
+/// around a ridge share their vertices) could not be forwarded.
 #[inline(always)]
 fn add_unless<V: Num>(acc: &mut [V], i: usize, term: V, skip: V::Mask) {
-    acc[i] = V::select(skip, acc[i], acc[i] + term);
+    acc[i] = acc[i] + V::select(skip, V::zero(), term);
 }
