@@ -11,11 +11,13 @@
 
 use super::build::Pair;
 use super::formulas::{builtin_c, pair_weight};
-use super::passes::PairWeights;
+use super::passes::{PairWeights, PointData};
+use super::weighting::PairC;
 use super::YanSchaefer;
 use crate::kernel::{self, BlockKernel};
 use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
 use crate::num::Num;
+use crate::power::Power;
 use crate::{Point, Real};
 
 impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
@@ -48,17 +50,28 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
         }
         // The weights: rescaled by the smallest d1 d2 (and, for c = r^alpha, the extreme r).
         let (c_ref, qmin) = self.rescaling(&s);
-        let mut omega = BlockWeights {
+        let omega = BlockWeights {
             coords: self,
             centre: s.centre,
             d: s.d,
             c_ref,
             qmin,
             x,
+            unit_c: false,
+            beta: self.fall_off,
             failed: 0,
         };
-        let total = self.sweep(&s, &mut omega, acc);
-        let redo = redo | omega.failed;
+        // The sweep compiled once for each common weight (c = 1; beta = 1, 2), so the loop over
+        // the pairs does not branch on them (the one-point path computes the same products).
+        let unit_c = matches!(self.c, PairC::Unit);
+        let (total, failed) = match (unit_c, self.fall_off) {
+            (true, Power::One) => self.sweep_block(&s, omega.with(true, Power::One), acc),
+            (true, Power::Two) => self.sweep_block(&s, omega.with(true, Power::Two), acc),
+            (false, Power::One) => self.sweep_block(&s, omega.with(false, Power::One), acc),
+            (false, Power::Two) => self.sweep_block(&s, omega.with(false, Power::Two), acc),
+            _ => self.sweep_block(&s, omega, acc),
+        };
+        let redo = redo | failed;
         // Normalize, as the one-point path does.
         let usable = !LaneMask::from_bits(redo) & total.gt(Lanes::zero()) & total.is_finite();
         redo | kernel::write_rows(rows, acc, total, usable, |a, inv, _| a * inv)
@@ -73,25 +86,45 @@ struct BlockWeights<'a, T: Real, const N: usize> {
     c_ref: Lanes<T>,
     qmin: Lanes<T>,
     x: &'a [Point<T, N>; LANES],
+    /// Whether `c = 1` (known at compile time in the sweeps of [`YanSchaefer::sweep_block`]).
+    unit_c: bool,
+    /// The fall-off exponent (the shape's, as a constant in those sweeps).
+    beta: Power<T>,
     /// The lanes where a custom `c` failed.
     failed: u32,
+}
+
+impl<'a, T: Real, const N: usize> BlockWeights<'a, T, N> {
+    /// The same weights, with `c = 1` known (`unit_c`) and `beta` given as a constant.
+    #[inline(always)]
+    fn with(self, unit_c: bool, beta: Power<T>) -> Self {
+        Self {
+            unit_c,
+            beta,
+            ..self
+        }
+    }
 }
 
 impl<T: Real, const N: usize> PairWeights<T, N, Lanes<T>> for BlockWeights<'_, T, N> {
     #[inline(always)]
     fn weight(&mut self, _: usize, p: &Pair<T, N>) -> Lanes<T> {
         let ys = self.coords;
-        let c = match builtin_c(&ys.c, self.centre[p.ridge], self.c_ref) {
-            Some(c) => c,
-            None => {
-                let (c, failed) = ys.custom_c(p.source, self.x);
-                self.failed |= failed;
-                c
+        let c = if self.unit_c {
+            Lanes::one()
+        } else {
+            match builtin_c(&ys.c, self.centre[p.ridge], self.c_ref) {
+                Some(c) => c,
+                None => {
+                    let (c, failed) = ys.custom_c(p.source, self.x);
+                    self.failed |= failed;
+                    c
+                }
             }
         };
         pair_weight(
             c,
-            ys.fall_off,
+            self.beta,
             self.qmin,
             self.d[p.facets[0]],
             self.d[p.facets[1]],
@@ -100,6 +133,18 @@ impl<T: Real, const N: usize> PairWeights<T, N, Lanes<T>> for BlockWeights<'_, T
 }
 
 impl<T: Real, const N: usize> YanSchaefer<T, N> {
+    /// [`Self::sweep`] with the block's weights; `(W, lanes where a custom c failed)`.
+    #[inline(always)]
+    fn sweep_block(
+        &self,
+        s: &PointData<'_, Lanes<T>, N>,
+        mut omega: BlockWeights<'_, T, N>,
+        acc: &mut [Lanes<T>],
+    ) -> (Lanes<T>, u32) {
+        let total = self.sweep(s, &mut omega, acc);
+        (total, omega.failed)
+    }
+
     /// The lanes (a bit mask) whose points the one-point path measures in a unit other than
     /// the shape's size ([`Self::far_factor`]).
     #[inline(always)]

@@ -24,6 +24,7 @@ use crate::error::EvalError;
 use crate::kernel::{self, GradientKernel};
 use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
 use crate::num::Num;
+use crate::power::Power;
 use crate::tolerance::{self, largest_finite};
 use crate::{Point, Real};
 
@@ -86,6 +87,12 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         }
     }
 
+    /// Whether `c = 1`, and the fall-off exponent (the weights' kind, for
+    /// [`Self::gradient_weights`]).
+    pub(super) fn weight_kind(&self) -> (bool, Power<T>) {
+        (matches!(self.c, PairC::Unit), self.fall_off)
+    }
+
     /// The gradient pass for one point (`V = T`) or a block (`V = Lanes<T>`) at `x` (its
     /// coordinates): fills `scratch` and leaves in its accumulator part the centred
     /// `(w_v, grad w_v)` of every vertex; returns the snap mask (points in the value path's
@@ -105,14 +112,34 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         let xd: [Dual<V, N>; N] = std::array::from_fn(|c| Dual::variable(x[c], c));
         let (at_vertex, dmin) = self.per_point(xd, &mut s, far);
         let snap = at_vertex | dmin.v.le(V::splat(self.on_facet * far));
-        self.gradient_weights(&s, weights, log_d, scaling, custom);
-        let total = self.sweep(&s, &mut &*weights, acc);
+        // The weights compiled once for each common weight (c = 1; beta = 1, 2), so the loop
+        // over the pairs does not branch on them.
+        let unit = matches!(self.c, PairC::Unit);
+        let (s, w, l) = (&s, &mut *weights, &mut *log_d);
+        match (unit, self.fall_off) {
+            (true, Power::One) => {
+                self.gradient_weights(s, w, l, scaling, custom, (true, Power::One))
+            }
+            (true, Power::Two) => {
+                self.gradient_weights(s, w, l, scaling, custom, (true, Power::Two))
+            }
+            (false, Power::One) => {
+                self.gradient_weights(s, w, l, scaling, custom, (false, Power::One))
+            }
+            (false, Power::Two) => {
+                self.gradient_weights(s, w, l, scaling, custom, (false, Power::Two))
+            }
+            (unit, beta) => self.gradient_weights(s, w, l, scaling, custom, (unit, beta)),
+        };
+        let total = self.sweep(s, &mut &*weights, acc);
         (snap, total)
     }
 
     /// Every pair's weight (its value as the value path computes it) with the centred
     /// gradient `omega_p (g_p - m)` into `weights`, using `log_d` (one per facet) for the
-    /// facets' `(1 / d, grad d / d)`; returns `W`.
+    /// facets' `(1 / d, grad d / d)`; returns `W`. `(unit_c, fall_off)` are the shape's
+    /// ([`Self::weight_kind`]: whether `c = 1`, and `beta`), given by the caller as constants
+    /// where it can.
     #[inline(always)]
     pub(super) fn gradient_weights<V: Num<Scalar = T>>(
         &self,
@@ -121,6 +148,7 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         log_d: &mut [Dual<V, N>],
         scaling: Scaling<V>,
         mut custom: impl FnMut(usize) -> (V, [V; N]),
+        (unit_c, fall_off): (bool, Power<T>),
     ) -> V {
         let (c_ref, qmin) = self.rescaling_of_values(s);
         // grad log d once per facet (not once per pair it is in).
@@ -136,9 +164,13 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         for (p, w) in self.geometry.pairs.iter().zip(weights.iter_mut()) {
             let (d1, d2) = (s.d[p.facets[0]], s.d[p.facets[1]]);
             let (l1, l2) = (&log_d[p.facets[0]].g, &log_d[p.facets[1]].g);
-            let (c, log_c) = self.log_c_gradient(p, s, c_ref, &mut custom);
+            let (c, log_c) = if unit_c {
+                (V::one(), [V::zero(); N])
+            } else {
+                self.log_c_gradient(p, s, c_ref, &mut custom)
+            };
             let omega = match scaling {
-                Scaling::Rescaled => pair_weight(c, self.fall_off, qmin, d1.v, d2.v),
+                Scaling::Rescaled => pair_weight(c, fall_off, qmin, d1.v, d2.v),
                 Scaling::Log(lmax) => {
                     let l = c.ln() - beta * (d1.v.ln() + d2.v.ln());
                     (l - lmax).exp()
@@ -264,7 +296,8 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         let (weights, log_d, acc) = self.gradient_parts(rest);
         let mut error = None;
         let custom = |pair: usize| self.custom_gradient(pair, x, &mut error);
-        self.gradient_weights(&s, weights, log_d, Scaling::Rescaled, custom);
+        let kind = self.weight_kind();
+        self.gradient_weights(&s, weights, log_d, Scaling::Rescaled, custom, kind);
         if let Some(e) = error {
             return Err(e);
         }
@@ -313,14 +346,15 @@ impl<T: Real, const N: usize> YanSchaefer<T, N> {
         }
         let mut error = None;
         let custom = |pair: usize| self.custom_gradient(pair, &at, &mut error);
-        let mut total = self.gradient_weights(&s, weights, log_d, Scaling::Rescaled, custom);
+        let kind = self.weight_kind();
+        let mut total = self.gradient_weights(&s, weights, log_d, Scaling::Rescaled, custom, kind);
         if let Some(e) = error {
             return Err(e);
         }
         if !(total > T::zero() && total.is_finite()) {
             let lmax = self.largest_log_weight(&s, &at);
             let custom = |pair: usize| self.custom_gradient(pair, &at, &mut None);
-            total = self.gradient_weights(&s, weights, log_d, Scaling::Log(lmax), custom);
+            total = self.gradient_weights(&s, weights, log_d, Scaling::Log(lmax), custom, kind);
         }
         let near = tolerance::gradient_near_vertex(self.beta);
         if self.gradients_near(&s, weights, total, near, gradients) {
