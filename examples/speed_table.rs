@@ -8,8 +8,12 @@
 //! and CGAL's program in alternation and prints the table of ratios.
 //!
 //! ```sh
-//! cargo run --release --example speed_table -- [--points N] [--repeats R] [--only-n N]
+//! cargo run --release --example speed_table -- [--points N] [--repeats R] [--only-n N] [--offset K]
 //! ```
+//!
+//! `--offset K` writes into the output buffer shifted by `K` doubles (`vec![0.0; len + K]`
+//! from `K` on): where the output starts relative to a page decides how fast the rows stream
+//! out at some sizes (see the README's performance section).
 
 use gbc::batch::evaluate_batch;
 use gbc::shapes::{self, SplitMix64};
@@ -24,13 +28,15 @@ fn time<C: BarycentricCoordinates<f64, 2>>(
     c: &C,
     pts: &[Point<f64, 2>],
     repeats: usize,
+    offset: usize,
 ) -> (f64, f64) {
     let n = c.vertex_count();
-    let mut out = vec![0.0; pts.len() * n];
+    let mut buffer = vec![0.0; pts.len() * n + offset];
+    let out = &mut buffer[offset..];
     let (mut best, mut spent, mut rep) = (f64::INFINITY, 0.0, 0);
     while rep < repeats || (spent < 0.5 && rep < 100) {
         let t = Instant::now();
-        evaluate_batch(c, pts, &mut out).expect("the workloads evaluate");
+        evaluate_batch(c, pts, out).expect("the workloads evaluate");
         let s = t.elapsed().as_secs_f64();
         best = best.min(s);
         spent += s;
@@ -61,7 +67,7 @@ fn inside(v: &[Point<f64, 2>], x: &Point<f64, 2>) -> bool {
 }
 
 fn main() {
-    let (mut count, mut repeats, mut only) = (100_000usize, 5usize, Vec::new());
+    let (mut count, mut repeats, mut only, mut offset) = (100_000usize, 5usize, Vec::new(), 0);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut value = || -> usize {
@@ -74,14 +80,19 @@ fn main() {
             "--points" => count = value(),
             "--repeats" => repeats = value(),
             "--only-n" => only.push(value()),
+            "--offset" => offset = value(),
             _ => {
-                eprintln!("usage: speed_table [--points N] [--repeats R] [--only-n N]...");
+                eprintln!(
+                    "usage: speed_table [--points N] [--repeats R] [--only-n N]... [--offset K]"
+                );
                 std::process::exit(2)
             }
         }
     }
     let pts: Vec<Point<f64, 2>> = SplitMix64(2019).points(count, -1.2, 1.2);
-    println!("# speed_table: gbc, seed 2019, points {count}, repeats {repeats}, 1 thread");
+    println!(
+        "# speed_table: gbc, seed 2019, points {count}, repeats {repeats}, 1 thread, offset {offset}"
+    );
     for n in [8usize, 32, 128, 512] {
         if !only.is_empty() && !only.contains(&n) {
             continue;
@@ -93,18 +104,42 @@ fn main() {
                 shapes::regular_polygon(n, 1.0)
             };
             let mv = MeanValue2d::new(v.clone()).expect("a simple polygon");
-            line("mvc/gbc", kind, n, pts.len(), time(&mv, &pts, repeats));
+            line(
+                "mvc/gbc",
+                kind,
+                n,
+                pts.len(),
+                time(&mv, &pts, repeats, offset),
+            );
             let shape = ControlShape::polygon(v.clone()).expect("a polygon");
             let ys = YanSchaefer::standard(shape).expect("a polygon");
-            line("ys_c1_b1/gbc", kind, n, pts.len(), time(&ys, &pts, repeats));
+            line(
+                "ys_c1_b1/gbc",
+                kind,
+                n,
+                pts.len(),
+                time(&ys, &pts, repeats, offset),
+            );
             if kind == "convex" {
                 let ins: Vec<Point<f64, 2>> =
                     pts.iter().copied().filter(|x| inside(&v, x)).collect();
                 let set = "convex_inside";
                 let wp = FloaterHormannKos::wachspress(v.clone()).expect("convex");
-                line("wp/gbc", set, n, ins.len(), time(&wp, &ins, repeats));
+                line(
+                    "wp/gbc",
+                    set,
+                    n,
+                    ins.len(),
+                    time(&wp, &ins, repeats, offset),
+                );
                 let dh = FloaterHormannKos::discrete_harmonic(v.clone()).expect("convex");
-                line("dh/gbc", set, n, ins.len(), time(&dh, &ins, repeats));
+                line(
+                    "dh/gbc",
+                    set,
+                    n,
+                    ins.len(),
+                    time(&dh, &ins, repeats, offset),
+                );
             }
         }
     }
