@@ -11,9 +11,12 @@
 //! cargo run --release --example speed_table -- [--points N] [--repeats R] [--only-n N] [--offset K]
 //! ```
 //!
+//! `--only-n N` (repeatable) runs polygons of `N` vertices instead of the fixed 8, 32, 128, 512.
 //! `--offset K` writes into the output buffer shifted by `K` doubles (`vec![0.0; len + K]`
 //! from `K` on): where the output starts relative to a page decides how fast the rows stream
-//! out at some sizes (see the README's performance section).
+//! out at some sizes (see the README's performance section). CGAL's program takes neither
+//! `--offset` nor sizes other than the fixed ones, so run them with this program alone, not
+//! through `compare.py`.
 
 use gbc::batch::evaluate_batch;
 use gbc::shapes::{self, SplitMix64};
@@ -33,6 +36,11 @@ fn time<C: BarycentricCoordinates<f64, 2>>(
     let n = c.vertex_count();
     let mut buffer = vec![0.0; pts.len() * n + offset];
     let out = &mut buffer[offset..];
+    // (On stderr, which compare.py does not read: where the rows start in a page.)
+    eprintln!(
+        "# output starts {} bytes into a page",
+        out.as_ptr() as usize % 4096
+    );
     let (mut best, mut spent, mut rep) = (f64::INFINITY, 0.0, 0);
     while rep < repeats || (spent < 0.5 && rep < 100) {
         let t = Instant::now();
@@ -93,10 +101,13 @@ fn main() {
     println!(
         "# speed_table: gbc, seed 2019, points {count}, repeats {repeats}, 1 thread, offset {offset}"
     );
-    for n in [8usize, 32, 128, 512] {
-        if !only.is_empty() && !only.contains(&n) {
-            continue;
-        }
+    // The fixed sizes, or the ones asked for (any n >= 3).
+    let sizes = if only.is_empty() {
+        vec![8usize, 32, 128, 512]
+    } else {
+        only
+    };
+    for n in sizes {
         for kind in ["convex", "star"] {
             let v = if kind == "star" {
                 shapes::star_polygon(n, 1.0, 0.5)

@@ -240,12 +240,9 @@ int main(int argc, char** argv) {
     }
   }
 
+  // The fixed sizes, or the ones asked for (any n >= 3, as the crate's speed_table).
   const std::vector<std::size_t> ns_all = {8, 32, 128, 512};
-  std::vector<std::size_t> ns;
-  for (auto n : ns_all)
-    if (opt.only_n.empty() ||
-        std::find(opt.only_n.begin(), opt.only_n.end(), n) != opt.only_n.end())
-      ns.push_back(n);
+  std::vector<std::size_t> ns = opt.only_n.empty() ? ns_all : opt.only_n;
 
   const std::vector<Point_2> all_pts = make_points(opt.points);
   const std::size_t ndump = std::min<std::size_t>(1000, all_pts.size());

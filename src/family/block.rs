@@ -69,7 +69,7 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
             (true, Power::Two) => self.sweep_block(&s, omega.with(true, Power::Two), acc),
             (false, Power::One) => self.sweep_block(&s, omega.with(false, Power::One), acc),
             (false, Power::Two) => self.sweep_block(&s, omega.with(false, Power::Two), acc),
-            _ => self.sweep_block(&s, omega, acc),
+            (unit, beta) => self.sweep_block(&s, omega.with(unit, beta), acc),
         };
         let redo = redo | failed;
         // Normalize, as the one-point path does.

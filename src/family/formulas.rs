@@ -177,7 +177,8 @@ pub(crate) fn pair_weight<T: Real, V: Num<Scalar = T>>(
 
 /// Adds the pair's `omega V^j` into `acc` (indexed by vertex) and returns its term
 /// `omega Vol(S)` of `W`, from the facet heights `height(f)` and `D_a = X - a`. A lane whose
-/// weight is zero is left exactly as it was (`-0 + 0` would not be).
+/// weight is zero is left exactly as it was (`+0` is added there, not the term, which could be
+/// `0 * inf`).
 #[inline(always)]
 pub(crate) fn accumulate_pair<T: Real, V: Num<Scalar = T>, const N: usize>(
     pair: &Pair<T, N>,
