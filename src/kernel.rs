@@ -66,6 +66,10 @@ where
     if !rows_fit(n, points.len(), out.len())? {
         return Ok(());
     }
+    // The first points one at a time where that puts the blocks' rows mid-page.
+    let peel = page_peel(&[(out, 1)], n).min(points.len());
+    evaluate_each(coords, &points[..peel], workspace, &mut out[..peel * n])?;
+    let (points, out) = (&points[peel..], &mut out[peel * n..]);
     // The kernel's scratch leaves the workspace while the one-point evaluations (of the lanes
     // handed back) use the rest of it.
     let mut scratch = std::mem::take(&mut workspace.lanes);
@@ -81,6 +85,37 @@ where
     workspace.lanes = scratch;
     let done = result?;
     evaluate_each(coords, &points[done..], workspace, &mut out[done * n..])
+}
+
+/// How many points (fewer than [`LANES`]) to evaluate one at a time before the blocks, so that
+/// each block's rows start as far from a page boundary as they can: only where a block's rows
+/// in every buffer (`(buffer, values per vertex)`) are whole pages, so that every block starts
+/// at the same place in a page (a closed 128-gon in f64: four rows of 1 KiB). Rows that start
+/// 16 bytes past a page boundary, where `vec!` puts a buffer this large, streamed out up to
+/// 20% slower than rows that start mid-page (measured in the README). The rows are the same
+/// either way: a point one at a time equals its lane in a block bit for bit.
+pub(crate) fn page_peel<T>(buffers: &[(&[T], usize)], n: usize) -> usize {
+    const PAGE: usize = 4096;
+    let row = |per: usize| {
+        n.saturating_mul(per)
+            .saturating_mul(std::mem::size_of::<T>())
+    };
+    if buffers
+        .iter()
+        .any(|&(_, per)| row(per) == 0 || !(LANES * row(per)).is_multiple_of(PAGE))
+    {
+        return 0;
+    }
+    let distance = |k: usize| -> usize {
+        buffers
+            .iter()
+            .map(|&(b, per)| {
+                let start = (b.as_ptr() as usize).wrapping_add(k * row(per)) % PAGE;
+                start.abs_diff(PAGE / 2) * per
+            })
+            .sum()
+    };
+    (0..LANES).min_by_key(|&k| distance(k)).unwrap_or(0)
 }
 
 /// A kernel that evaluates the coordinates and their gradients at [`LANES`] points at once.
@@ -128,6 +163,21 @@ where
     if !gradient_rows_fit::<N>(n, points.len(), out.len(), gradients.len())? {
         return Ok(());
     }
+    // The first points one at a time where that puts the blocks' rows mid-page (the
+    // gradients' weigh N times the values').
+    let peel = page_peel(&[(out, 1), (gradients, N)], n).min(points.len());
+    gradients_each(
+        coords,
+        &points[..peel],
+        workspace,
+        &mut out[..peel * n],
+        &mut gradients[..peel * n * N],
+    )?;
+    let (points, out, gradients) = (
+        &points[peel..],
+        &mut out[peel * n..],
+        &mut gradients[peel * n * N..],
+    );
     let mut scratch = std::mem::take(&mut workspace.dual_lanes);
     let zero = Dual::new(Lanes::zero(), [Lanes::zero(); N]);
     scratch.resize(kernel.gradient_scratch_len(), zero);
@@ -613,5 +663,32 @@ mod tests {
             let x_inside = [[0.1, 0.2], [-0.3, 0.05], [0.5, -0.5], [0.0, -0.6]].map(Point::from);
             assert_eq!(handed_back(&fhk.unwrap(), 12, x_inside), 0);
         }
+    }
+
+    /// The points taken one at a time put each block's rows mid-page where a block's rows are
+    /// whole pages, and nowhere else.
+    #[test]
+    fn page_peel_puts_whole_page_blocks_mid_page() {
+        use super::page_peel;
+        let big = vec![0.0f64; 1 << 16];
+        // A slice that starts 16 bytes into a page (as `vec!` puts large buffers).
+        let at = |offset: usize| {
+            let k = (0..512)
+                .find(|&k| (big[k..].as_ptr() as usize) % 4096 == offset)
+                .unwrap();
+            &big[k..k + 8192]
+        };
+        let start = at(16);
+        // 128 vertices: rows of 1 KiB, four to a page; two rows ahead start 2064 bytes in.
+        assert_eq!(page_peel(&[(start, 1)], 128), 2);
+        // Rows of 2 KiB (the gradients of a 128-gon, or 256 vertices): one row ahead.
+        assert_eq!(page_peel(&[(start, 2)], 128), 1);
+        assert_eq!(page_peel(&[(start, 1)], 256), 1);
+        // Values and gradients together: the gradients' rows mid-page (their weight is N).
+        assert_eq!(page_peel(&[(start, 1), (start, 2)], 128), 1);
+        // Already mid-page; and blocks that are not whole pages (their start moves anyway).
+        assert_eq!(page_peel(&[(at(2064), 1)], 128), 0);
+        assert_eq!(page_peel(&[(start, 1)], 120), 0);
+        assert_eq!(page_peel(&[(start, 1)], 0), 0);
     }
 }
