@@ -402,6 +402,19 @@ pub(crate) fn unusable_lanes<T: Real, const N: usize>(
     mask
 }
 
+/// The lanes (a bit mask) whose gradient row is not `len` long (`n * N`), for a gradient
+/// kernel's start, beside [`unusable_lanes`].
+#[inline(always)]
+pub(crate) fn short_gradient_rows<T>(grads: &[&mut [T]; LANES], len: usize) -> u32 {
+    let mut mask = 0;
+    for (i, g) in grads.iter().enumerate() {
+        if g.len() != len {
+            mask |= 1 << i;
+        }
+    }
+    mask
+}
+
 /// The last step of a block kernel: row `i` becomes lane `i` of `acc` (one value per vertex)
 /// scaled by `scale(value, 1 / W_i, W_i)`, for every lane that is `usable`; returns the bit mask
 /// of the other lanes and of those where a coordinate is not finite. `scale` must be

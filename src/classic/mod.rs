@@ -266,6 +266,23 @@ pub(crate) fn gradient_differences<'a, T: Real>(
     }
 }
 
+/// [`quotient_gradients`] after checking `W`: [`EvalError::Undefined`] where it is zero or not
+/// finite, [`EvalError::OutOfRange`] where a gradient is not finite.
+pub(crate) fn normalized_gradients<T: Real, const N: usize>(
+    weights: &[Dual<T, N>],
+    total: Dual<T, N>,
+    gradients: &mut [T],
+) -> Result<(), EvalError> {
+    if total.v == T::zero() || !total.v.is_finite() {
+        return Err(EvalError::Undefined);
+    }
+    if quotient_gradients(weights, total, gradients) {
+        Ok(())
+    } else {
+        Err(EvalError::OutOfRange)
+    }
+}
+
 /// The quotient rule of [`crate::dual::quotient_rule`] for the weights `weights` and their sum
 /// `total`. Whether every gradient is finite.
 pub(crate) fn quotient_gradients<T: Real, const N: usize>(

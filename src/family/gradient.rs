@@ -480,11 +480,7 @@ impl<T: Real, const N: usize> GradientKernel<T, N> for YanSchaefer<T, N> {
     ) -> u32 {
         let nv = self.shape.vertices().len();
         let mut redo = kernel::unusable_lanes(x, &rows, nv);
-        for (i, g) in grads.iter().enumerate() {
-            if g.len() != nv * N {
-                redo |= 1 << i;
-            }
-        }
+        redo |= kernel::short_gradient_rows(&grads, nv * N);
         let custom_without_gradient = matches!(self.c, PairC::Custom(_));
         if redo == ALL_LANES || scratch.len() != self.gradient_data_len() || custom_without_gradient
         {

@@ -32,7 +32,9 @@ use super::{
     distance_power, doubled_area, numerator, power_of_two_below, robust_weights, spread_area,
     Robust,
 };
-use crate::classic::{gradient_differences, pull_distance, quotient_gradients};
+use crate::classic::{
+    gradient_differences, normalized_gradients, pull_distance, quotient_gradients,
+};
 use crate::coordinates::{check_gradient_query, Workspace};
 use crate::dual::Dual;
 use crate::error::EvalError;
@@ -134,14 +136,7 @@ impl<T: Real> FloaterHormannKos<T> {
         }
         self.scaled_weights(&mut p);
         let total = self.gradient_total(p.weights, p.d, unit / self.inv_scale);
-        if total.v == T::zero() || !total.v.is_finite() {
-            return Err(EvalError::Undefined);
-        }
-        if quotient_gradients(p.weights, total, gradients) {
-            Ok(())
-        } else {
-            Err(EvalError::OutOfRange)
-        }
+        normalized_gradients(p.weights, total, gradients)
     }
 
     /// `X - P` (`e`) in units `1 / unit`, with its gradient.
@@ -325,11 +320,7 @@ impl<T: Real> GradientKernel<T, 2> for FloaterHormannKos<T> {
     ) -> u32 {
         let n = self.vertices.len();
         let mut redo = self.evaluate_block(x, rows.each_mut().map(|r| &mut **r), values);
-        for (i, g) in grads.iter().enumerate() {
-            if g.len() != 2 * n {
-                redo |= 1 << i;
-            }
-        }
+        redo |= kernel::short_gradient_rows(&grads, 2 * n);
         if redo == ALL_LANES || scratch.len() != 6 * n {
             return ALL_LANES;
         }

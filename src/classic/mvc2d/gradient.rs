@@ -33,7 +33,7 @@
 //! edge or at a vertex: [`EvalError::OnBoundary`] with the edge.
 
 use super::{power_of_two_near, MeanValue2d};
-use crate::classic::{gradient_differences, pull_distance, quotient_gradients, Offset};
+use crate::classic::{gradient_differences, normalized_gradients, pull_distance, Offset};
 use crate::coordinates::{check_gradient_query, Workspace};
 use crate::dual::Dual;
 use crate::error::EvalError;
@@ -106,15 +106,7 @@ impl<T: Real> MeanValue2d<T> {
             let facet = nalgebra::try_convert::<T, f64>(scaled.edge).map_or(0, |e| e as usize);
             return Err(EvalError::OnBoundary { facet });
         }
-        let total = scaled.total;
-        if total.v == T::zero() || !total.v.is_finite() {
-            return Err(EvalError::Undefined);
-        }
-        if quotient_gradients(weights, total, gradients) {
-            Ok(())
-        } else {
-            Err(EvalError::OutOfRange)
-        }
+        normalized_gradients(weights, scaled.total, gradients)
     }
 
     /// `[dx, dy, r]` of `X - P` (`d`) divided by `s` (`inv_s = 1 / s`), with their gradients.
@@ -254,11 +246,7 @@ impl<T: Real> GradientKernel<T, 2> for MeanValue2d<T> {
     ) -> u32 {
         let n = self.vertices.len();
         let mut redo = self.evaluate_block(x, rows.each_mut().map(|r| &mut **r), values);
-        for (i, g) in grads.iter().enumerate() {
-            if g.len() != 2 * n {
-                redo |= 1 << i;
-            }
-        }
+        redo |= kernel::short_gradient_rows(&grads, 2 * n);
         if redo == ALL_LANES || scratch.len() != 4 * n {
             return ALL_LANES;
         }

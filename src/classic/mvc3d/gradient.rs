@@ -30,7 +30,7 @@
 
 use super::{dot, node_terms, MeanValue3d, Outcome, Rule, Smooth};
 use crate::cast;
-use crate::classic::quotient_gradients;
+use crate::classic::normalized_gradients;
 use crate::coordinates::{check_gradient_query, Workspace};
 use crate::dual::Dual;
 use crate::error::EvalError;
@@ -158,14 +158,7 @@ impl<T: Real> MeanValue3d<T> {
                     return Ok(());
                 }
                 let total = self.total(weights, diffs, sum, ratio);
-                if total.v == T::zero() || !total.v.is_finite() {
-                    return Err(EvalError::Undefined);
-                }
-                if quotient_gradients(weights, total, gradients) {
-                    Ok(())
-                } else {
-                    Err(EvalError::OutOfRange)
-                }
+                normalized_gradients(weights, total, gradients)
             }
         }
     }

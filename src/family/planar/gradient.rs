@@ -132,11 +132,7 @@ impl<T: Real, const N: usize> GradientKernel<T, N> for Planar<T> {
     ) -> u32 {
         let n = self.px.len();
         let mut redo = kernel::unusable_lanes(x, &rows, n);
-        for (i, g) in grads.iter().enumerate() {
-            if g.len() != n * N {
-                redo |= 1 << i;
-            }
-        }
+        redo |= kernel::short_gradient_rows(&grads, n * N);
         if N != 2 || redo == ALL_LANES || scratch.len() != Planar::gradient_scratch_len(self) {
             return ALL_LANES;
         }

@@ -237,11 +237,7 @@ impl<T: Real, const N: usize> GradientKernel<T, N> for Ring<T> {
     ) -> u32 {
         let n = self.n;
         let mut redo = kernel::unusable_lanes(x, &rows, n);
-        for (i, g) in grads.iter().enumerate() {
-            if g.len() != n * N {
-                redo |= 1 << i;
-            }
-        }
+        redo |= kernel::short_gradient_rows(&grads, n * N);
         if N != 2 || redo == ALL_LANES || n < 3 || scratch.len() != 3 * n {
             return ALL_LANES;
         }
