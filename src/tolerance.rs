@@ -15,6 +15,14 @@ pub(crate) fn largest_finite<T: Real>() -> T {
     })
 }
 
+/// `4 / largest finite`: the smallest normal number of `T` (to rounding). Below it a product
+/// has lost digits (a subnormal result); 2D mean value coordinates check their weights'
+/// denominators against it.
+#[inline]
+pub(crate) fn smallest_normal<T: Real>() -> T {
+    cast::<T>(4.0) / largest_finite::<T>()
+}
+
 /// `eps^2`: a query point is **on a facet** (and gets the facet's barycentric coordinates)
 /// where the facet's `d` is at most this (the family), or where the doubled area of the
 /// triangle `(X, edge)` is at most this times the product of the distances to the edge's ends

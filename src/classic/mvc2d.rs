@@ -64,10 +64,15 @@ const FAR: f64 = 16.0;
 const NEAR: f64 = 4096.0;
 
 /// `tan(alpha_i / 2)` for the edge `e = P_j - P_i` from the offsets `di = X - P_i`,
-/// `dj = X - P_j` (one division: numerator and denominator are chosen first), and whether `X`
-/// is on the edge (within rounding: `D < 0` and `|A| <= eps^2 r_i r_j`).
+/// `dj = X - P_j`, as a numerator and a denominator chosen so that neither cancels
+/// (`A / (r_i r_j + D)` where `D >= 0`, `(r_i r_j - D) / A` where not), and whether `X` is on
+/// the edge (within rounding: `D < 0` and `|A| <= eps^2 r_i r_j`).
 #[inline(always)]
-fn half_tan<V: Num>(e: &Point<V::Scalar, 2>, di: Offset<V>, dj: Offset<V>) -> (V, V::Mask) {
+fn half_tan<V: Num>(
+    e: &Point<V::Scalar, 2>,
+    di: Offset<V>,
+    dj: Offset<V>,
+) -> (Tangent<V>, V::Mask) {
     // (P_i - X) x (P_j - X) = (P_i - X) x (P_j - P_i): no cancellation far away.
     let a = V::splat(e[0]) * di.y - V::splat(e[1]) * di.x;
     let d = dot(di, dj);
@@ -76,15 +81,44 @@ fn half_tan<V: Num>(e: &Point<V::Scalar, 2>, di: Offset<V>, dj: Offset<V>) -> (V
         & a.abs()
             .le(V::splat(tolerance::on_facet::<V::Scalar>()) * rr);
     let positive = d.ge(V::zero());
-    let tan = V::select(positive, a, rr - d) / V::select(positive, rr + d, a);
-    (tan, on)
+    let tangent = Tangent {
+        num: V::select(positive, a, rr - d),
+        den: V::select(positive, rr + d, a),
+    };
+    (tangent, on)
 }
 
-/// The weight of a vertex from the half-angle tangents of its two edges, its distance `r` and
-/// the smallest distance `rmin` (every weight is scaled by it, so none overflows).
+/// A half-angle tangent `num / den` ([`half_tan`]), kept as a fraction so that a vertex's
+/// weight costs one division ([`weight`]).
+#[derive(Clone, Copy)]
+struct Tangent<V> {
+    num: V,
+    den: V,
+}
+
+/// The weight of a vertex, `(tan_prev + tan_next) r_min / r`, from the half-angle tangents of
+/// its two edges, its distance `r` and the smallest distance `r_min` (every weight is scaled
+/// by it, so none overflows), with one division:
+///
+/// ```text
+/// (n_1 d_2 + n_2 d_1) r_min / (d_1 d_2 r)
+/// ```
+///
+/// Where the denominator is below `normal` ([`tolerance::smallest_normal`]; only in `f32`,
+/// next to an edge and a vertex at once) it has lost digits: `tiny` is set, and the weights
+/// are taken with a division per tangent instead (the block kernel hands the point back).
 #[inline(always)]
-fn weight<V: Num>(tan_prev: V, tan_next: V, r: V, rmin: V) -> V {
-    (tan_prev + tan_next) * (rmin / r)
+fn weight<V: Num>(
+    prev: Tangent<V>,
+    next: Tangent<V>,
+    r: V,
+    rmin: V,
+    normal: V,
+    tiny: &mut V::Mask,
+) -> V {
+    let den = prev.den * next.den * r;
+    *tiny = *tiny | den.abs().lt(normal);
+    (prev.num * next.den + next.num * prev.den) * rmin / den
 }
 
 impl<T: Real> MeanValue2d<T> {
@@ -135,20 +169,44 @@ impl<T: Real> MeanValue2d<T> {
         let rmin = offsets
             .iter()
             .fold(largest_finite::<T>(), |m, o| m.min(o[2]));
-        for (i, (tan, e)) in tans.iter_mut().zip(&self.edges).enumerate() {
+        let (nums, dens) = tans.split_at_mut(n);
+        for (i, e) in self.edges.iter().enumerate() {
             let j = (i + 1) % n;
             let (di, dj) = (at(offsets, i), at(offsets, j));
             let (t, on) = half_tan(e, di, dj);
             if on {
                 return Err(edge_coordinates(out, (i, j), (di, dj)));
             }
-            *tan = t;
+            (nums[i], dens[i]) = (t.num, t.den);
         }
+        let tangent = |i: usize| Tangent {
+            num: nums[i],
+            den: dens[i],
+        };
+        let normal = tolerance::smallest_normal::<T>();
+        let mut tiny = false;
         let mut total = T::zero();
         for i in 0..n {
-            let w = weight(tans[(i + n - 1) % n], tans[i], offsets[i][2], rmin);
+            let w = weight(
+                tangent((i + n - 1) % n),
+                tangent(i),
+                offsets[i][2],
+                rmin,
+                normal,
+                &mut tiny,
+            );
             out[i] = w;
             total += w;
+        }
+        if tiny {
+            // (f32 only) The same weights with a division per tangent.
+            total = T::zero();
+            for i in 0..n {
+                let (prev, next) = (tangent((i + n - 1) % n), tangent(i));
+                let w = (prev.num / prev.den + next.num / next.den) * (rmin / offsets[i][2]);
+                out[i] = w;
+                total += w;
+            }
         }
         Ok(Some((total, rmin)))
     }
@@ -216,7 +274,7 @@ impl<T: Real> MeanValue2d<T> {
         }
         let (mut plain, mut plain_abs) = (T::zero(), T::zero());
         for i in 0..n {
-            let w = weight(tans[(i + n - 1) % n], tans[i], offsets[i][2], rmin);
+            let w = (tans[(i + n - 1) % n] + tans[i]) * (rmin / offsets[i][2]);
             out[i] = w;
             plain += w;
             plain_abs += w.abs();
@@ -252,10 +310,12 @@ impl<T: Real> MeanValue2d<T> {
         })
     }
 
-    /// Splits the workspace into the offsets (`[x, y, r]` per vertex) and the tangents.
+    /// Splits the workspace into the offsets (`[x, y, r]` per vertex) and the tangents (their
+    /// numerators, then their denominators; [`Self::far`] takes the first half for the
+    /// tangents themselves).
     fn scratch<'a>(&self, workspace: &'a mut Workspace<T, 2>) -> (&'a mut [[T; 3]], &'a mut [T]) {
         let n = self.vertices.len();
-        let (_, scalars) = workspace.buffers(0, 4 * n);
+        let (_, scalars) = workspace.buffers(0, 5 * n);
         let (offsets, tans) = scalars.split_at_mut(3 * n);
         (offsets.as_chunks_mut::<3>().0, tans)
     }
@@ -376,6 +436,8 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
         let (last, on) = half_tan(&self.edges[n - 1], at(offsets, n - 1), at(offsets, 0));
         on_edge = on_edge | on;
         let mut previous = last;
+        let normal = Lanes::splat(tolerance::smallest_normal::<T>());
+        let mut tiny = LaneMask::splat(false);
         let mut total = Lanes::zero();
         for (i, w) in weights.iter_mut().enumerate() {
             let t = if i + 1 < n {
@@ -385,14 +447,14 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
             } else {
                 last
             };
-            let weight = weight(previous, t, at(offsets, i).r, rmin);
+            let weight = weight(previous, t, at(offsets, i).r, rmin, normal, &mut tiny);
             *w = weight;
             total = total + weight;
             previous = t;
         }
         // Normalize, as `normalize` does.
         let near = cast::<T>(NEAR) * T::default_epsilon();
-        let usable = !(LaneMask::from_bits(redo) | at_vertex | on_edge)
+        let usable = !(LaneMask::from_bits(redo) | at_vertex | on_edge | tiny)
             & !total.eq(Lanes::zero())
             & total.is_finite()
             & rmin.le(Lanes::splat(cast::<T>(FAR)))
@@ -413,5 +475,74 @@ pub(super) fn power_of_two_near<T: Real>(v: T) -> T {
         p * two
     } else {
         p
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lanes::ALL_LANES;
+
+    /// Inside a sliver (a spike of the polygon 4e-3 long and 1e-16 wide), 2e-3 from its three
+    /// vertices, a vertex's weight has a denominator (`A_1 A_2 r`, about 1e-42 in the
+    /// polygon's units) below the smallest normal `f32`. The kernel hands such points back,
+    /// and the one-point path takes the weights with a division per tangent: the coordinates
+    /// equal those in `f64` to `f32`'s precision, and a batch equals one point at a time.
+    #[test]
+    fn weights_whose_denominator_is_subnormal_in_f32() {
+        let polygon = [
+            [0.004, 0.0],
+            [0.0, 0.0],
+            [0.004, 1e-16],
+            [1.0, 1.0],
+            [1.0, -1.0],
+        ];
+        let x = [0.002f32, 2.5e-17];
+        let wide = MeanValue2d::<f64>::new(polygon.map(Point::<f64, 2>::from)).unwrap();
+        let narrow = MeanValue2d::<f32>::new(
+            polygon.map(|p| Point::<f32, 2>::new(p[0] as f32, p[1] as f32)),
+        )
+        .unwrap();
+        // The kernel hands every lane back (not for being on an edge or too near a vertex).
+        let points = [Point::<f32, 2>::from(x); LANES];
+        let n = narrow.vertices().len();
+        let mut rows = vec![0.0f32; LANES * n];
+        let mut scratch = vec![Lanes::zero(); narrow.block_scratch_len()];
+        let (r0, rest) = rows.split_at_mut(n);
+        let (r1, rest) = rest.split_at_mut(n);
+        let (r2, r3) = rest.split_at_mut(n);
+        let redo = narrow.evaluate_block(&points, [r0, r1, r2, r3], &mut scratch);
+        assert_eq!(redo, ALL_LANES);
+        let mut ws = Workspace::default();
+        let (offsets, tans) = narrow.scratch(&mut ws);
+        let mut out = vec![0.0f32; n];
+        let Ok(Some((total, rmin))) = narrow.compute(&points[0], offsets, tans, &mut out) else {
+            panic!("the point is off the boundary and not for `far`");
+        };
+        assert!(total.is_finite() && rmin >= NEAR as f32 * f32::EPSILON);
+        let offsets = &*offsets;
+        let (prev, next) = (
+            half_tan(&narrow.edges[0], at(offsets, 0), at(offsets, 1)).0,
+            half_tan(&narrow.edges[1], at(offsets, 1), at(offsets, 2)).0,
+        );
+        assert!((prev.den * next.den * offsets[1][2]).abs() < f32::MIN_POSITIVE);
+        // The coordinates, one at a time and in a batch, against f64.
+        let single = narrow.coordinates(&points[0]).unwrap();
+        let reference = wide
+            .coordinates(&Point::<f64, 2>::new(x[0] as f64, x[1] as f64))
+            .unwrap();
+        for (a, b) in single.iter().zip(&reference) {
+            assert!(
+                (*a as f64 - b).abs() < 1e-6,
+                "{single:?} against {reference:?}"
+            );
+        }
+        let mut batch = vec![0.0f32; 5 * n];
+        narrow
+            .evaluate_rows(&[points[0]; 5], &mut ws, &mut batch)
+            .unwrap();
+        for row in batch.chunks(n) {
+            assert_eq!(row, &single[..]);
+        }
     }
 }
