@@ -17,11 +17,10 @@ pub use mvc3d::MeanValue3d;
 
 use crate::dual::Dual;
 use crate::error::{EvalError, ShapeError};
-use crate::kernel;
-use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
+
 use crate::located::{unit_coordinates, Location};
-use crate::num::{Mask, Num};
-use crate::tolerance::{self, largest_finite};
+use crate::num::Num;
+use crate::tolerance;
 use crate::{Point, Real};
 
 /// Checks a closed polygon's vertices: at least three, finite, no zero-length edge.
@@ -161,60 +160,6 @@ pub(crate) fn polygon_offsets<T: Real>(
     let v = offsets.iter().position(|o| o[2] == T::zero())?;
     unit_coordinates(out, v);
     Some(Location::Vertex(v))
-}
-
-/// What a polygon's block kernel starts from: per vertex `X - P_k` (scaled) and `|X - P_k|` for
-/// each lane's point, computed as the one-point paths compute them, `n` lanes of scratch for the
-/// rest, the smallest distance, the lanes at a vertex (a distance of zero) and the lanes that
-/// cannot be taken at all ([`kernel::unusable_lanes`]).
-pub(crate) struct PolygonBlock<'a, T> {
-    pub redo: u32,
-    /// `[x, y, r]` of each vertex's [`Offset`] (read with [`at`]).
-    pub offsets: &'a mut [[Lanes<T>; 3]],
-    pub rest: &'a mut [Lanes<T>],
-    pub rmin: Lanes<T>,
-    pub at_vertex: LaneMask,
-}
-
-/// The scratch a polygon's block kernel needs for `n` vertices, in lanes.
-pub(crate) fn polygon_block_len(n: usize) -> usize {
-    4 * n
-}
-
-/// The first pass of a polygon's block kernel over `scratch` ([`polygon_block_len`] lanes);
-/// `Err` with every lane when there is nothing the kernel can do.
-#[inline(always)]
-pub(crate) fn polygon_block<'a, T: Real>(
-    vertices: &[Point<T, 2>],
-    inv_scale: T,
-    x: &[Point<T, 2>; LANES],
-    rows: &[&mut [T]; LANES],
-    scratch: &'a mut [Lanes<T>],
-) -> Result<PolygonBlock<'a, T>, u32> {
-    let n = vertices.len();
-    let redo = kernel::unusable_lanes(x, rows, n);
-    if redo == ALL_LANES || scratch.len() != polygon_block_len(n) || n < 3 {
-        return Err(ALL_LANES);
-    }
-    let (offsets, rest) = scratch.split_at_mut(3 * n);
-    let (offsets, _) = offsets.as_chunks_mut::<3>();
-    let xs = Lanes(x.map(|p| p[0]));
-    let ys = Lanes(x.map(|p| p[1]));
-    let mut rmin = Lanes::splat(largest_finite::<T>());
-    let mut at_vertex = LaneMask::splat(false);
-    for (o, v) in offsets.iter_mut().zip(vertices) {
-        let off = offset(xs, ys, v, inv_scale);
-        rmin = rmin.min(off.r);
-        at_vertex = at_vertex | off.r.eq(Lanes::zero());
-        *o = [off.x, off.y, off.r];
-    }
-    Ok(PolygonBlock {
-        redo,
-        offsets,
-        rest,
-        rmin,
-        at_vertex,
-    })
 }
 
 /// The offset stored as the triple `[x, y, r]` (how the kernels keep them in scratch).

@@ -1,13 +1,13 @@
 //! Mean value coordinates for polygons (Floater 2003; Hormann & Floater 2006).
 
 use super::{
-    at, check_polygon, dot, edge_coordinates, normalize, normalized, polygon_block,
-    polygon_block_len, polygon_offsets, rescale, Offset, PolygonBlock,
+    at, check_polygon, dot, edge_coordinates, normalize, normalized, offset, polygon_offsets,
+    rescale, Offset,
 };
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
 use crate::kernel::{self, run_blocks, run_gradient_blocks, BlockKernel};
-use crate::lanes::{LaneMask, Lanes, LANES};
+use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
 use crate::located::Location;
 use crate::num::{Mask, Num};
 use crate::shape::power_of_two_scale;
@@ -96,29 +96,24 @@ struct Tangent<V> {
     den: V,
 }
 
-/// The weight of a vertex, `(tan_prev + tan_next) r_min / r`, from the half-angle tangents of
-/// its two edges, its distance `r` and the smallest distance `r_min` (every weight is scaled
-/// by it, so none overflows), with one division:
+/// The weight of a vertex, `(tan_prev + tan_next) / r`, from the half-angle tangents of its
+/// two edges and its distance `r`, with one division:
 ///
 /// ```text
-/// (n_1 d_2 + n_2 d_1) r_min / (d_1 d_2 r)
+/// (n_1 d_2 + n_2 d_1) / (d_1 d_2 r)
 /// ```
+///
+/// (Where it is used, between [`NEAR`] and [`FAR`], nothing overflows: a tangent is at most
+/// `2 / eps^2` off the edges, `1 / r` at most `1 / (NEAR eps)`.)
 ///
 /// Where the denominator is below `normal` ([`tolerance::smallest_normal`]; only in `f32`,
 /// next to an edge and a vertex at once) it has lost digits: `tiny` is set, and the weights
 /// are taken with a division per tangent instead (the block kernel hands the point back).
 #[inline(always)]
-fn weight<V: Num>(
-    prev: Tangent<V>,
-    next: Tangent<V>,
-    r: V,
-    rmin: V,
-    normal: V,
-    tiny: &mut V::Mask,
-) -> V {
+fn weight<V: Num>(prev: Tangent<V>, next: Tangent<V>, r: V, normal: V, tiny: &mut V::Mask) -> V {
     let den = prev.den * next.den * r;
     *tiny = *tiny | den.abs().lt(normal);
-    (prev.num * next.den + next.num * prev.den) * rmin / den
+    (prev.num * next.den + next.num * prev.den) / den
 }
 
 impl<T: Real> MeanValue2d<T> {
@@ -148,8 +143,7 @@ impl<T: Real> MeanValue2d<T> {
         &self.vertices
     }
 
-    /// The weights (scaled geometry, each multiplied by `r_min`) into `out`, their sum and
-    /// `r_min`; or the boundary coordinates in `out` and where the point is; or `None` when a
+    /// The weights (scaled geometry) into `out`, their sum and the smallest distance `r_min`; or the boundary coordinates in `out` and where the point is; or `None` when a
     /// distance overflows (the point is for [`Self::far`]).
     fn compute(
         &self,
@@ -191,7 +185,6 @@ impl<T: Real> MeanValue2d<T> {
                 tangent((i + n - 1) % n),
                 tangent(i),
                 offsets[i][2],
-                rmin,
                 normal,
                 &mut tiny,
             );
@@ -203,7 +196,7 @@ impl<T: Real> MeanValue2d<T> {
             total = T::zero();
             for i in 0..n {
                 let (prev, next) = (tangent((i + n - 1) % n), tangent(i));
-                let w = (prev.num / prev.den + next.num / next.den) * (rmin / offsets[i][2]);
+                let w = (prev.num / prev.den + next.num / next.den) / offsets[i][2];
                 out[i] = w;
                 total += w;
             }
@@ -399,18 +392,19 @@ impl<T: Real> BarycentricCoordinates<T, 2> for MeanValue2d<T> {
             Err(location) => Err(location
                 .boundary_error(|v| v)
                 .unwrap_or(EvalError::Undefined)),
-            Ok(Some((_, rmin))) => Ok(rescale(out, self.inv_scale / rmin)),
+            Ok(Some(_)) => Ok(rescale(out, self.inv_scale)),
             Ok(None) => Err(EvalError::OutOfRange),
         }
     }
 }
 
 /// [`MeanValue2d::compute`] and the normalization for [`LANES`] points at once, through the
-/// same formulas; lanes at a vertex, on an edge, at a pole, not finite, far away or next to a
-/// vertex (for [`MeanValue2d::far`]) are handed back.
+/// same formulas, in one pass over the vertices (each offset computed once and carried to the
+/// next vertex, only the weights written); lanes at a vertex, on an edge, at a pole, not
+/// finite, far away or next to a vertex (for [`MeanValue2d::far`]) are handed back.
 impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
     fn block_scratch_len(&self) -> usize {
-        polygon_block_len(self.vertices.len())
+        self.vertices.len()
     }
 
     #[inline(always)]
@@ -421,37 +415,36 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
         scratch: &mut [Lanes<T>],
     ) -> u32 {
         let n = self.vertices.len();
-        let PolygonBlock {
-            redo,
-            offsets,
-            rest: weights,
-            rmin,
-            at_vertex,
-        } = match polygon_block(&self.vertices, self.inv_scale, x, &rows, scratch) {
-            Ok(block) => block,
-            Err(all) => return all,
-        };
-        let offsets = &*offsets;
-        let mut on_edge = LaneMask::splat(false);
-        let (last, on) = half_tan(&self.edges[n - 1], at(offsets, n - 1), at(offsets, 0));
-        on_edge = on_edge | on;
-        let mut previous = last;
+        let redo = kernel::unusable_lanes(x, &rows, n);
+        if redo == ALL_LANES || scratch.len() != n || n < 3 {
+            return ALL_LANES;
+        }
+        let weights = scratch;
+        let (xs, ys) = (Lanes(x.map(|p| p[0])), Lanes(x.map(|p| p[1])));
+        let offset = |k: usize| offset(xs, ys, &self.vertices[k], self.inv_scale);
+        let first = offset(0);
+        let (last, mut on_edge) = half_tan(&self.edges[n - 1], offset(n - 1), first);
         let normal = Lanes::splat(tolerance::smallest_normal::<T>());
         let mut tiny = LaneMask::splat(false);
+        let mut rmin = Lanes::splat(largest_finite::<T>());
         let mut total = Lanes::zero();
-        for (i, w) in weights.iter_mut().enumerate() {
-            let t = if i + 1 < n {
-                let (t, on) = half_tan(&self.edges[i], at(offsets, i), at(offsets, i + 1));
-                on_edge = on_edge | on;
-                t
-            } else {
-                last
-            };
-            let weight = weight(previous, t, at(offsets, i).r, rmin, normal, &mut tiny);
-            *w = weight;
-            total = total + weight;
-            previous = t;
+        let (mut here, mut previous) = (first, last);
+        let mut vertex = |w: &mut Lanes<T>, here: Offset<Lanes<T>>, previous, next| {
+            rmin = rmin.min(here.r);
+            *w = weight(previous, next, here.r, normal, &mut tiny);
+            total = total + *w;
+        };
+        let (body, end) = weights.split_at_mut(n - 1);
+        for (i, w) in body.iter_mut().enumerate() {
+            let ahead = offset(i + 1);
+            let (t, on) = half_tan(&self.edges[i], here, ahead);
+            on_edge = on_edge | on;
+            vertex(w, here, previous, t);
+            (here, previous) = (ahead, t);
         }
+        vertex(&mut end[0], here, previous, last);
+        // (A distance of zero is the smallest: at a vertex exactly when `rmin` is zero.)
+        let at_vertex = rmin.eq(Lanes::zero());
         // Normalize, as `normalize` does.
         let near = cast::<T>(NEAR) * T::default_epsilon();
         let usable = !(LaneMask::from_bits(redo) | at_vertex | on_edge | tiny)
@@ -481,7 +474,6 @@ pub(super) fn power_of_two_near<T: Real>(v: T) -> T {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lanes::ALL_LANES;
 
     /// Inside a sliver (a spike of the polygon 4e-3 long and 1e-16 wide), 2e-3 from its three
     /// vertices, a vertex's weight has a denominator (`A_1 A_2 r`, about 1e-42 in the
