@@ -109,11 +109,30 @@ struct Tangent<V> {
 /// Where the denominator is below `normal` ([`tolerance::smallest_normal`]; only in `f32`,
 /// next to an edge and a vertex at once) it has lost digits: `tiny` is set, and the weights
 /// are taken with a division per tangent instead (the block kernel hands the point back).
+/// Without `CHECK` (where it cannot be: [`subnormal_possible`]) nothing is checked.
 #[inline(always)]
-fn weight<V: Num>(prev: Tangent<V>, next: Tangent<V>, r: V, normal: V, tiny: &mut V::Mask) -> V {
+fn weight<V: Num, const CHECK: bool>(
+    prev: Tangent<V>,
+    next: Tangent<V>,
+    r: V,
+    normal: V,
+    tiny: &mut V::Mask,
+) -> V {
     let den = prev.den * next.den * r;
-    *tiny = *tiny | den.abs().lt(normal);
+    if CHECK {
+        *tiny = *tiny | den.abs().lt(normal);
+    }
     (prev.num * next.den + next.num * prev.den) / den
+}
+
+/// Whether a weight's denominator in [`weight`] can be subnormal. Off the edges it is at least
+/// `eps^4 r^5` (each of the two tangents' denominators at least `eps^2` times the product of
+/// the distances to its edge's ends, see [`half_tan`]), and every distance is at least
+/// `NEAR eps` where the weights are used: so at least `NEAR^5 eps^9`, 1.5e-123 in `f64` (no),
+/// 0 in `f32` (yes).
+fn subnormal_possible<T: Real>() -> bool {
+    let bound = cast::<T>(NEAR).powi(5) * T::default_epsilon().powi(9);
+    bound < tolerance::smallest_normal::<T>()
 }
 
 impl<T: Real> MeanValue2d<T> {
@@ -181,7 +200,7 @@ impl<T: Real> MeanValue2d<T> {
         let mut tiny = false;
         let mut total = T::zero();
         for i in 0..n {
-            let w = weight(
+            let w = weight::<T, true>(
                 tangent((i + n - 1) % n),
                 tangent(i),
                 offsets[i][2],
@@ -421,28 +440,16 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
         }
         let weights = scratch;
         let (xs, ys) = (Lanes(x.map(|p| p[0])), Lanes(x.map(|p| p[1])));
-        let offset = |k: usize| offset(xs, ys, &self.vertices[k], self.inv_scale);
-        let first = offset(0);
-        let (last, mut on_edge) = half_tan(&self.edges[n - 1], offset(n - 1), first);
-        let normal = Lanes::splat(tolerance::smallest_normal::<T>());
-        let mut tiny = LaneMask::splat(false);
-        let mut rmin = Lanes::splat(largest_finite::<T>());
-        let mut total = Lanes::zero();
-        let (mut here, mut previous) = (first, last);
-        let mut vertex = |w: &mut Lanes<T>, here: Offset<Lanes<T>>, previous, next| {
-            rmin = rmin.min(here.r);
-            *w = weight(previous, next, here.r, normal, &mut tiny);
-            total = total + *w;
+        let Sweep {
+            total,
+            rmin,
+            on_edge,
+            tiny,
+        } = if subnormal_possible::<T>() {
+            self.sweep::<true>(xs, ys, weights)
+        } else {
+            self.sweep::<false>(xs, ys, weights)
         };
-        let (body, end) = weights.split_at_mut(n - 1);
-        for (i, w) in body.iter_mut().enumerate() {
-            let ahead = offset(i + 1);
-            let (t, on) = half_tan(&self.edges[i], here, ahead);
-            on_edge = on_edge | on;
-            vertex(w, here, previous, t);
-            (here, previous) = (ahead, t);
-        }
-        vertex(&mut end[0], here, previous, last);
         // (A distance of zero is the smallest: at a vertex exactly when `rmin` is zero.)
         let at_vertex = rmin.eq(Lanes::zero());
         // Normalize, as `normalize` does.
@@ -453,6 +460,58 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
             & rmin.le(Lanes::splat(cast::<T>(FAR)))
             & rmin.ge(Lanes::splat(near));
         redo | kernel::write_rows(rows, weights, total, usable, normalized)
+    }
+}
+
+/// What the block kernel's pass over the vertices finds: `W`, the smallest distance, the
+/// lanes on an edge and those with a subnormal denominator.
+struct Sweep<T: Real> {
+    total: Lanes<T>,
+    rmin: Lanes<T>,
+    on_edge: LaneMask,
+    tiny: LaneMask,
+}
+
+impl<T: Real> MeanValue2d<T> {
+    /// The block kernel's one pass over the vertices for the scaled points `(xs, ys)`: each
+    /// offset computed once and carried to the next vertex, the weights into `weights` (`n`);
+    /// with `CHECK`, the test of [`weight`] for subnormal denominators.
+    #[inline(always)]
+    fn sweep<const CHECK: bool>(
+        &self,
+        xs: Lanes<T>,
+        ys: Lanes<T>,
+        weights: &mut [Lanes<T>],
+    ) -> Sweep<T> {
+        let n = self.vertices.len();
+        let offset = |k: usize| offset(xs, ys, &self.vertices[k], self.inv_scale);
+        let first = offset(0);
+        let (last, mut on_edge) = half_tan(&self.edges[n - 1], offset(n - 1), first);
+        let normal = Lanes::splat(tolerance::smallest_normal::<T>());
+        let mut tiny = LaneMask::splat(false);
+        let mut rmin = Lanes::splat(largest_finite::<T>());
+        let mut total = Lanes::zero();
+        let (mut here, mut previous) = (first, last);
+        let mut vertex = |w: &mut Lanes<T>, here: Offset<Lanes<T>>, previous, next| {
+            rmin = rmin.min(here.r);
+            *w = weight::<_, CHECK>(previous, next, here.r, normal, &mut tiny);
+            total = total + *w;
+        };
+        let (body, end) = weights[..n].split_at_mut(n - 1);
+        for (i, w) in body.iter_mut().enumerate() {
+            let ahead = offset(i + 1);
+            let (t, on) = half_tan(&self.edges[i], here, ahead);
+            on_edge = on_edge | on;
+            vertex(w, here, previous, t);
+            (here, previous) = (ahead, t);
+        }
+        vertex(&mut end[0], here, previous, last);
+        Sweep {
+            total,
+            rmin,
+            on_edge,
+            tiny,
+        }
     }
 }
 
@@ -489,6 +548,8 @@ mod tests {
             [1.0, 1.0],
             [1.0, -1.0],
         ];
+        // (In f64 the denominators are at least 1.5e-123 where they are used: no test.)
+        assert!(subnormal_possible::<f32>() && !subnormal_possible::<f64>());
         let x = [0.002f32, 2.5e-17];
         let wide = MeanValue2d::<f64>::new(polygon.map(Point::<f64, 2>::from)).unwrap();
         let narrow = MeanValue2d::<f32>::new(
