@@ -162,8 +162,9 @@ impl<T: Real> MeanValue2d<T> {
         &self.vertices
     }
 
-    /// The weights (scaled geometry) into `out`, their sum and the smallest distance `r_min`; or the boundary coordinates in `out` and where the point is; or `None` when a
-    /// distance overflows (the point is for [`Self::far`]).
+    /// The weights (scaled geometry) into `out`, their sum and the smallest distance `r_min`;
+    /// or the boundary coordinates in `out` and where the point is; or `None` when a distance
+    /// overflows (the point is for [`Self::far`]).
     fn compute(
         &self,
         x: &Point<T, 2>,
