@@ -17,7 +17,6 @@ pub use mvc3d::MeanValue3d;
 
 use crate::dual::Dual;
 use crate::error::{EvalError, ShapeError};
-
 use crate::located::{unit_coordinates, Location};
 use crate::num::Num;
 use crate::tolerance;
