@@ -456,6 +456,70 @@ fn mean_value_2d_gradients_stay_accurate_far_away() {
     );
 }
 
+/// The values of `MeanValue2d` (one point at a time and in a batch) against the reference's, at
+/// random points, next to edges (1e-3 to 1e-14) and vertices (1e-2 to 1e-300) and far away
+/// (1e2 to 1e150 sizes): the largest error relative to the largest coordinate (at least 1).
+/// (The weights take one division per vertex, `(n_1 d_2 + n_2 d_1) / (d_1 d_2 r)` from the
+/// half-angle tangents' fractions; the reference divides for each tangent.)
+#[test]
+fn mean_value_2d_values_match_the_reference_everywhere() {
+    let mut rng = Rng(43);
+    let mut worst = [0.0f64; 4];
+    for v in polygons() {
+        let c = MeanValue2d::new(v.clone()).unwrap();
+        let n = v.len();
+        let mut points: Vec<(usize, Point<f64, 2>)> = Vec::new();
+        for _ in 0..200 {
+            points.push((0, rng.point::<2>(1.6) + v[1] * 0.2));
+        }
+        for i in 0..n {
+            for t in [0.5, 0.03, 0.97] {
+                for h in [1e-3, 1e-6, 1e-9, 1e-12, 1e-14] {
+                    points.extend(next_to_edge(&v, i, t, h).map(|x| (1, x)));
+                }
+            }
+        }
+        for p in &v {
+            let smallest = if p.amax() == 0.0 { 1e-300 } else { 1e-14 };
+            for _ in 0..6 {
+                let u = rng.unit::<2>();
+                for r in [1e-2, 1e-5, 1e-8, 1e-12, 1e-14, 1e-50, 1e-150, 1e-300] {
+                    if r >= smallest && p + u * r != *p {
+                        points.push((2, p + u * r));
+                    }
+                }
+            }
+        }
+        for _ in 0..20 {
+            let u = rng.unit::<2>();
+            for r in [1e2, 1e6, 1e10, 1e30, 1e100, 1e150] {
+                points.push((3, v[0] + u * r));
+            }
+        }
+        let xs: Vec<Point<f64, 2>> = points.iter().map(|(_, x)| *x).collect();
+        let mut batch = vec![0.0; xs.len() * n];
+        c.evaluate_rows(&xs, &mut Workspace::new(), &mut batch)
+            .unwrap();
+        for ((class, x), row) in points.iter().zip(batch.chunks(n)) {
+            let (reference, _) = mvc2d_reference(&v, x);
+            let l = c.coordinates(x).unwrap();
+            assert_eq!(row, &l[..], "a batch row differs from one point at {x:?}");
+            let scale = reference.iter().fold(1.0f64, |m, r| m.max(r.abs()));
+            let error = l
+                .iter()
+                .zip(&reference)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs() / scale));
+            assert!(error < 4e-15, "{error:e} at {x:?}:\n{l:?}\n{reference:?}");
+            worst[*class] = worst[*class].max(error);
+        }
+    }
+    eprintln!(
+        "MeanValue2d values: random {:.1e}, next to edges {:.1e}, next to vertices {:.1e}, \
+         far away {:.1e}",
+        worst[0], worst[1], worst[2], worst[3]
+    );
+}
+
 /// Central differences of the values (Richardson-extrapolated, step `h` and `h / 2`), for
 /// points away from the boundary: a check of the reference itself.
 fn central_differences<const N: usize>(
