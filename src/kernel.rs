@@ -31,6 +31,9 @@ pub(crate) fn wide_simd() -> bool {
 
 /// A kernel that evaluates [`LANES`] points at once.
 pub(crate) trait BlockKernel<T: Real, const N: usize> {
+    /// Whether the kernel runs with AVX-512 where the CPU has it ([`arch`]).
+    const WIDE: bool = false;
+
     /// The scratch [`BlockKernel::evaluate_block`] needs, in lanes.
     fn block_scratch_len(&self) -> usize;
 
@@ -44,6 +47,23 @@ pub(crate) trait BlockKernel<T: Real, const N: usize> {
         rows: [&mut [T]; LANES],
         scratch: &mut [Lanes<T>],
     ) -> u32;
+}
+
+/// The instruction set a kernel is compiled for, detected at run time: AVX2 (`pulp`'s V3) where
+/// the CPU has it, and for a `wide` kernel AVX-512 (V4: the same four lanes, with 32 vector
+/// registers instead of 16) where it has that. On an AVX-512 machine (the README's), the
+/// generic kernel of the family (3D and up) runs 12 to 14% faster with it; the 2D kernels ran
+/// 3 to 30% slower, so they stay with AVX2. The results are the same bit for bit: every
+/// operation is an IEEE operation, rounded the same at any width.
+pub(crate) fn arch(wide: bool) -> pulp::Arch {
+    let arch = pulp::Arch::new();
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    if !wide && matches!(arch, pulp::Arch::V4(_)) {
+        if let Some(v3) = pulp::x86::V3::try_new() {
+            return pulp::Arch::V3(v3);
+        }
+    }
+    arch
 }
 
 /// [`BarycentricCoordinates::evaluate_rows`] for `coords` with a block kernel: four points at a
@@ -74,7 +94,7 @@ where
     // handed back) use the rest of it.
     let mut scratch = std::mem::take(&mut workspace.lanes);
     scratch.resize(kernel.block_scratch_len(), Lanes::zero());
-    let result = pulp::Arch::new().dispatch(Rows {
+    let result = arch(K::WIDE).dispatch(Rows {
         kernel,
         n,
         points,
@@ -120,6 +140,9 @@ pub(crate) fn page_peel<T>(buffers: &[(&[T], usize)], n: usize) -> usize {
 
 /// A kernel that evaluates the coordinates and their gradients at [`LANES`] points at once.
 pub(crate) trait GradientKernel<T: Real, const N: usize> {
+    /// Whether the kernel runs with AVX-512 where the CPU has it ([`arch`]).
+    const WIDE: bool = false;
+
     /// The scratch [`GradientKernel::gradient_block`] needs, in duals.
     fn gradient_scratch_len(&self) -> usize;
 
@@ -183,7 +206,7 @@ where
     scratch.resize(kernel.gradient_scratch_len(), zero);
     let mut values = std::mem::take(&mut workspace.lanes);
     values.resize(kernel.value_scratch_len(), Lanes::zero());
-    let result = pulp::Arch::new().dispatch(GradientRows {
+    let result = arch(K::WIDE).dispatch(GradientRows {
         kernel,
         n,
         points,
@@ -223,7 +246,7 @@ pub(crate) fn write_gradient_rows<T: Real, const N: usize>(
     total: Dual<Lanes<T>, N>,
     usable: LaneMask,
 ) -> u32 {
-    pulp::Arch::new().dispatch(GradientRowsOut {
+    arch(false).dispatch(GradientRowsOut {
         rows: Some(rows),
         grads,
         acc,
@@ -241,7 +264,7 @@ pub(crate) fn write_gradients_only<T: Real, const N: usize>(
     total: Dual<Lanes<T>, N>,
     usable: LaneMask,
 ) -> u32 {
-    pulp::Arch::new().dispatch(GradientRowsOut {
+    arch(false).dispatch(GradientRowsOut {
         rows: None,
         grads,
         acc,

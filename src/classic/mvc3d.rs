@@ -55,7 +55,8 @@ pub struct MeanValue3d<T: Real> {
     offsets: Vec<Point<T, 3>>,
     rules: Rules<T>,
     inv_scale: T,
-    /// The instruction sets found at construction (for the quadrature's vectorized sums).
+    /// The instruction set found at construction (for the quadrature's vectorized sums; AVX2,
+    /// see [`crate::kernel::arch`]).
     arch: pulp::Arch,
 }
 
@@ -493,7 +494,7 @@ impl<T: Real> MeanValue3d<T> {
             offsets,
             rules,
             inv_scale,
-            arch: pulp::Arch::new(),
+            arch: crate::kernel::arch(false),
         })
     }
     /// The mesh.

@@ -465,6 +465,9 @@ pub(super) fn normalize_gradients<T: Real, const N: usize>(
 /// take the form of [`super::gradient_near`]), out of range or with a failing custom `c` are
 /// handed back.
 impl<T: Real, const N: usize> GradientKernel<T, N> for YanSchaefer<T, N> {
+    /// (As the value kernel: see [`crate::kernel::arch`].)
+    const WIDE: bool = true;
+
     fn gradient_scratch_len(&self) -> usize {
         self.gradient_data_len()
     }
