@@ -485,34 +485,49 @@ impl<T: Real> MeanValue2d<T> {
         weights: &mut [Lanes<T>],
     ) -> Sweep<T> {
         let n = self.vertices.len();
-        let offset = |k: usize| offset(xs, ys, &self.vertices[k], self.inv_scale);
-        let first = offset(0);
-        let (last, mut on_edge) = half_tan(&self.edges[n - 1], offset(n - 1), first);
-        let normal = Lanes::splat(tolerance::smallest_normal::<T>());
-        let mut tiny = LaneMask::splat(false);
-        let mut rmin = Lanes::splat(largest_finite::<T>());
-        let mut total = Lanes::zero();
-        let (mut here, mut previous) = (first, last);
-        let mut vertex = |w: &mut Lanes<T>, here: Offset<Lanes<T>>, previous, next| {
-            rmin = rmin.min(here.r);
-            *w = weight::<_, CHECK>(previous, next, here.r, normal, &mut tiny);
-            total = total + *w;
+        let (v, inv_scale) = (&self.vertices, self.inv_scale);
+        let first = offset(xs, ys, &v[0], inv_scale);
+        let (last, on_edge) = half_tan(
+            &self.edges[n - 1],
+            offset(xs, ys, &v[n - 1], inv_scale),
+            first,
+        );
+        let mut sweep = Sweep {
+            total: Lanes::zero(),
+            rmin: Lanes::splat(largest_finite::<T>()),
+            on_edge,
+            tiny: LaneMask::splat(false),
         };
+        let normal = Lanes::splat(tolerance::smallest_normal::<T>());
+        let (mut here, mut previous) = (first, last);
         let (body, end) = weights[..n].split_at_mut(n - 1);
         for (i, w) in body.iter_mut().enumerate() {
-            let ahead = offset(i + 1);
+            let ahead = offset(xs, ys, &v[i + 1], inv_scale);
             let (t, on) = half_tan(&self.edges[i], here, ahead);
-            on_edge = on_edge | on;
-            vertex(w, here, previous, t);
+            sweep.on_edge = sweep.on_edge | on;
+            *w = sweep.vertex::<CHECK>(here.r, previous, t, normal);
             (here, previous) = (ahead, t);
         }
-        vertex(&mut end[0], here, previous, last);
-        Sweep {
-            total,
-            rmin,
-            on_edge,
-            tiny,
-        }
+        end[0] = sweep.vertex::<CHECK>(here.r, previous, last, normal);
+        sweep
+    }
+}
+
+impl<T: Real> Sweep<T> {
+    /// The weight of the vertex at distance `r` whose edges have the tangents `previous` and
+    /// `next`, taken into `W`, the smallest distance and (with `CHECK`) the subnormal test.
+    #[inline(always)]
+    fn vertex<const CHECK: bool>(
+        &mut self,
+        r: Lanes<T>,
+        previous: Tangent<Lanes<T>>,
+        next: Tangent<Lanes<T>>,
+        normal: Lanes<T>,
+    ) -> Lanes<T> {
+        self.rmin = self.rmin.min(r);
+        let w = weight::<_, CHECK>(previous, next, r, normal, &mut self.tiny);
+        self.total = self.total + w;
+        w
     }
 }
 
