@@ -32,7 +32,7 @@ pub(crate) fn wide_simd() -> bool {
 /// A kernel that evaluates [`LANES`] points at once.
 pub(crate) trait BlockKernel<T: Real, const N: usize> {
     /// Whether the kernel runs with AVX-512 where the CPU has it ([`arch`]).
-    const WIDE: bool = false;
+    const AVX512: bool = false;
 
     /// The scratch [`BlockKernel::evaluate_block`] needs, in lanes.
     fn block_scratch_len(&self) -> usize;
@@ -50,15 +50,15 @@ pub(crate) trait BlockKernel<T: Real, const N: usize> {
 }
 
 /// The instruction set a kernel is compiled for, detected at run time: AVX2 (`pulp`'s V3) where
-/// the CPU has it, and for a `wide` kernel AVX-512 (V4: the same four lanes, with 32 vector
+/// the CPU has it, and with `avx512` AVX-512 (V4: the same four lanes, with 32 vector
 /// registers instead of 16) where it has that. On an AVX-512 machine (the README's), the
-/// generic kernel of the family (3D and up) runs 12 to 14% faster with it; the 2D kernels ran
+/// generic kernel of the family (3D and up) runs 12 to 16% faster with it; the 2D kernels ran
 /// 3 to 30% slower, so they stay with AVX2. The results are the same bit for bit: every
 /// operation is an IEEE operation, rounded the same at any width.
-pub(crate) fn arch(wide: bool) -> pulp::Arch {
+pub(crate) fn arch(avx512: bool) -> pulp::Arch {
     let arch = pulp::Arch::new();
     #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-    if !wide && matches!(arch, pulp::Arch::V4(_)) {
+    if !avx512 && matches!(arch, pulp::Arch::V4(_)) {
         if let Some(v3) = pulp::x86::V3::try_new() {
             return pulp::Arch::V3(v3);
         }
@@ -67,8 +67,8 @@ pub(crate) fn arch(wide: bool) -> pulp::Arch {
 }
 
 /// [`BarycentricCoordinates::evaluate_rows`] for `coords` with a block kernel: four points at a
-/// time through `kernel`, with the widest SIMD instructions the CPU has (AVX2 where available,
-/// detected at run time by `pulp`), and the lanes the kernel hands back and the last
+/// time through `kernel`, with the SIMD instructions [`arch`] picks for it (AVX2 where available,
+/// AVX-512 for a kernel whose `AVX512` is set, detected at run time by `pulp`), and the lanes the kernel hands back and the last
 /// `points.len() % LANES` points through `coords.evaluate`.
 pub(crate) fn run_blocks<T, const N: usize, C, K>(
     coords: &C,
@@ -94,7 +94,7 @@ where
     // handed back) use the rest of it.
     let mut scratch = std::mem::take(&mut workspace.lanes);
     scratch.resize(kernel.block_scratch_len(), Lanes::zero());
-    let result = arch(K::WIDE).dispatch(Rows {
+    let result = arch(K::AVX512).dispatch(Rows {
         kernel,
         n,
         points,
@@ -141,7 +141,7 @@ pub(crate) fn page_peel<T>(buffers: &[(&[T], usize)], n: usize) -> usize {
 /// A kernel that evaluates the coordinates and their gradients at [`LANES`] points at once.
 pub(crate) trait GradientKernel<T: Real, const N: usize> {
     /// Whether the kernel runs with AVX-512 where the CPU has it ([`arch`]).
-    const WIDE: bool = false;
+    const AVX512: bool = false;
 
     /// The scratch [`GradientKernel::gradient_block`] needs, in duals.
     fn gradient_scratch_len(&self) -> usize;
@@ -206,7 +206,7 @@ where
     scratch.resize(kernel.gradient_scratch_len(), zero);
     let mut values = std::mem::take(&mut workspace.lanes);
     values.resize(kernel.value_scratch_len(), Lanes::zero());
-    let result = arch(K::WIDE).dispatch(GradientRows {
+    let result = arch(K::AVX512).dispatch(GradientRows {
         kernel,
         n,
         points,

@@ -23,7 +23,7 @@ use crate::{Point, Real};
 impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
     /// (Its loops over ridges, facets and pairs keep many values live: they gain from
     /// AVX-512's 32 registers, see [`kernel::arch`].)
-    const WIDE: bool = true;
+    const AVX512: bool = true;
 
     fn block_scratch_len(&self) -> usize {
         self.point_data_len() + self.shape.vertices().len()

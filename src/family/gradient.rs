@@ -466,7 +466,7 @@ pub(super) fn normalize_gradients<T: Real, const N: usize>(
 /// handed back.
 impl<T: Real, const N: usize> GradientKernel<T, N> for YanSchaefer<T, N> {
     /// (As the value kernel: see [`crate::kernel::arch`].)
-    const WIDE: bool = true;
+    const AVX512: bool = true;
 
     fn gradient_scratch_len(&self) -> usize {
         self.gradient_data_len()

@@ -286,8 +286,8 @@ fn identity_residuals<const N: usize>(vertices: &[Point<f64, N>], g: &[f64]) -> 
     r
 }
 
-/// The largest difference of the gradients `g` from the reference's `reference`, relative to
-/// the reference's largest entry (at least 1).
+/// The largest difference of the gradients `g` (or values) from the reference's `reference`,
+/// relative to the reference's largest entry (at least 1).
 fn gradient_error(g: &[f64], reference: &[f64]) -> f64 {
     let scale = reference.iter().fold(1.0f64, |m, v| m.max(v.abs()));
     g.iter()
@@ -504,11 +504,7 @@ fn mean_value_2d_values_match_the_reference_everywhere() {
             let (reference, _) = mvc2d_reference(&v, x);
             let l = c.coordinates(x).unwrap();
             assert_eq!(row, &l[..], "a batch row differs from one point at {x:?}");
-            let scale = reference.iter().fold(1.0f64, |m, r| m.max(r.abs()));
-            let error = l
-                .iter()
-                .zip(&reference)
-                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs() / scale));
+            let error = gradient_error(&l, &reference);
             assert!(error < 4e-15, "{error:e} at {x:?}:\n{l:?}\n{reference:?}");
             worst[*class] = worst[*class].max(error);
         }
