@@ -2,10 +2,13 @@
 //! workloads (a quick profiling aid; the reference numbers come from `cargo bench`, group
 //! `gradients/`).
 //!
-//! `cargo run --release --example profile_gradients -- [2|3|4] [repeats] [values|gradients|both] [2D vertices] [points]`
+//! `cargo run --release --example profile_gradients -- [2|3|4] [repeats] [values|gradients|both|single] [2D vertices] [points]`
+//!
+//! (`single`: values and gradients one point at a time, `evaluate` against
+//! `evaluate_with_gradients`.)
 use gbc::batch::{evaluate_batch, gradient_batch};
 use gbc::shapes::SplitMix64;
-use gbc::{shapes, BarycentricCoordinates, ControlShape, Point, YanSchaefer};
+use gbc::{shapes, BarycentricCoordinates, ControlShape, Point, Workspace, YanSchaefer};
 use std::time::Instant;
 
 fn time<const N: usize>(coords: &YanSchaefer<f64, N>, count: usize, repeats: usize, what: &str) {
@@ -14,7 +17,24 @@ fn time<const N: usize>(coords: &YanSchaefer<f64, N>, count: usize, repeats: usi
     let mut out = vec![0.0; count * n];
     let mut grads = vec![0.0; count * n * N];
     let (mut values, mut with) = (f64::INFINITY, f64::INFINITY);
+    let mut ws = Workspace::new();
     for _ in 0..repeats {
+        if what == "single" {
+            let start = Instant::now();
+            for (p, row) in pts.iter().zip(out.chunks_exact_mut(n)) {
+                coords.evaluate(p, &mut ws, row).unwrap();
+            }
+            values = values.min(start.elapsed().as_nanos() as f64 / count as f64);
+            let start = Instant::now();
+            let rows = out.chunks_exact_mut(n).zip(grads.chunks_exact_mut(n * N));
+            for (p, (row, grad)) in pts.iter().zip(rows) {
+                coords
+                    .evaluate_with_gradients(p, &mut ws, row, grad)
+                    .unwrap();
+            }
+            with = with.min(start.elapsed().as_nanos() as f64 / count as f64);
+            continue;
+        }
         if what != "gradients" {
             let start = Instant::now();
             evaluate_batch(coords, &pts, &mut out).unwrap();
