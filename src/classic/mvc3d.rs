@@ -161,18 +161,20 @@ pub(crate) fn node_terms<U: Num, C: Coefficient<U>>(a: &[[U; 3]; 3], b: [C; 3], 
 }
 
 /// [`Smooth::node_sum`] for a scalar: [`LANES`] nodes at a time, in [`LANES`] partial sums
-/// added pairwise at the end, compiled for the widest instruction set the processor has
-/// (`pulp`'s run-time dispatch).
+/// (added pairwise by the caller, outside: with the horizontal sum inside, the compiler split
+/// the loop into two-lane halves with shuffles, 113 instructions per four nodes instead of 40,
+/// and the 3D mean value coordinates were 1.5x slower), compiled for the widest instruction set
+/// the processor has (`pulp`'s run-time dispatch).
 struct NodeSum<'a, T> {
     rule: &'a Rule<T>,
     a: &'a [[T; 3]; 3],
 }
 
 impl<T: Real> pulp::WithSimd for NodeSum<'_, T> {
-    type Output = [T; 3];
+    type Output = [Lanes<T>; 3];
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _: S) -> [T; 3] {
+    fn with_simd<S: pulp::Simd>(self, _: S) -> [Lanes<T>; 3] {
         let a: [[Lanes<T>; 3]; 3] =
             std::array::from_fn(|i| std::array::from_fn(|c| Lanes::splat(self.a[i][c])));
         let mut acc = [Lanes::zero(); 3];
@@ -182,7 +184,7 @@ impl<T: Real> pulp::WithSimd for NodeSum<'_, T> {
                 acc[k] = acc[k] + terms[k];
             }
         }
-        std::array::from_fn(|k| (acc[k].0[0] + acc[k].0[1]) + (acc[k].0[2] + acc[k].0[3]))
+        acc
     }
 }
 
@@ -254,7 +256,8 @@ impl<T: Real> Smooth for T {
     /// See [`NodeSum`].
     #[inline(always)]
     fn node_sum(arch: pulp::Arch, rule: &Rule<T>, a: &[[T; 3]; 3]) -> [T; 3] {
-        arch.dispatch(NodeSum { rule, a })
+        let acc = arch.dispatch(NodeSum { rule, a });
+        std::array::from_fn(|k| (acc[k].0[0] + acc[k].0[1]) + (acc[k].0[2] + acc[k].0[3]))
     }
 }
 
