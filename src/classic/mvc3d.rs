@@ -78,6 +78,9 @@ struct Triangle<T: Real> {
     area: T,
     /// The largest distance of a vertex from the centroid: distances are measured in it.
     radius: T,
+    /// `1 / (3 radius)^2`: times `|a_0 + a_1 + a_2|^2` (`a_k = P_k - X`), the squared distance
+    /// of `X` from the centroid in radii, without a division per triangle and point.
+    inv_nine_radius2: T,
     /// Within this distance of the triangle (`tolerance::on_plane`, eight units in the last
     /// place, of its longest edge) a point is on it.
     on_triangle: T,
@@ -232,8 +235,13 @@ pub(crate) trait Smooth: Num<Mask = bool> {
     fn atan(self) -> Self;
     /// `atan2(self, x)`, the angle of `(x, self)`.
     fn atan2(self, x: Self) -> Self;
-    /// The sum of [`node_terms`] over the nodes of `rule` (`a_k = P_k - X`).
-    fn node_sum(arch: pulp::Arch, rule: &Rule<Self::Scalar>, a: &[[Self; 3]; 3]) -> [Self; 3];
+    /// `atan(self) / self`: for a scalar the quotient itself (it does not cancel), for a dual
+    /// number [`atan_ratio`], whose derivative does not cancel either.
+    fn atan_ratio(self) -> Self;
+    /// The sum of [`node_terms`] over the nodes of `rule` (`a_k = P_k - X`), inside a function
+    /// compiled for `simd`'s instruction set.
+    fn node_sum<S: pulp::Simd>(simd: S, rule: &Rule<Self::Scalar>, a: &[[Self; 3]; 3])
+        -> [Self; 3];
 }
 
 impl<T: Real> Smooth for T {
@@ -253,17 +261,27 @@ impl<T: Real> Smooth for T {
     fn atan2(self, x: T) -> T {
         nalgebra::RealField::atan2(self, x)
     }
+    /// (The quotient is within about 1.5 units in the last place, as the series is; the series'
+    /// 24 terms below 1/2 cost more than `atan`.)
+    #[inline(always)]
+    fn atan_ratio(self) -> T {
+        if self == T::zero() {
+            T::one()
+        } else {
+            Smooth::atan(self) / self
+        }
+    }
     /// See [`NodeSum`].
     #[inline(always)]
-    fn node_sum(arch: pulp::Arch, rule: &Rule<T>, a: &[[T; 3]; 3]) -> [T; 3] {
-        let acc = arch.dispatch(NodeSum { rule, a });
+    fn node_sum<S: pulp::Simd>(simd: S, rule: &Rule<T>, a: &[[T; 3]; 3]) -> [T; 3] {
+        let acc = simd.vectorize(NodeSum { rule, a });
         std::array::from_fn(|k| (acc[k].0[0] + acc[k].0[1]) + (acc[k].0[2] + acc[k].0[3]))
     }
 }
 
 /// `atan(z) / z` (from the series of [`atan_deficit`] for small `z`, so that its derivative
-/// does not cancel either).
-fn atan_ratio<V: Smooth>(z: V) -> V {
+/// does not cancel either): [`Smooth::atan_ratio`] for dual numbers.
+pub(crate) fn atan_ratio<V: Smooth>(z: V) -> V {
     if z.value().abs() < cast::<V::Scalar>(0.5) {
         V::one() - atan_deficit(z)
     } else {
@@ -465,6 +483,7 @@ impl<T: Real> MeanValue3d<T> {
                     height,
                     area: double_area / cast::<T>(2.0),
                     radius,
+                    inv_nine_radius2: T::one() / (cast::<T>(9.0) * radius * radius),
                     on_triangle: tolerance::on_plane::<T>() * longest,
                     normal_length: value(&exact_normal).norm(),
                     outward_length: exact_outward.map(|m| value(&m).norm()),
@@ -515,21 +534,23 @@ impl<T: Real> MeanValue3d<T> {
     }
 
     /// Unnormalized weights into `out` (see [`Outcome`]) from `diff(k) = P_k - X` (in the
-    /// user's units, for one point: scalars, or duals for the gradients); `diffs` and `dist`
-    /// receive `P - X` and `|P - X|` in the units of the weights. For the `gradients`, each
+    /// user's units, for one point: scalars, or duals for the gradients), the quadratures'
+    /// sums compiled for `simd`; `diffs` and `dist` receive `P - X` and `|P - X|` in the units
+    /// of the weights. For the `gradients`, each
     /// quadrature rule is used up to a 4 times smaller distance (the derivatives' integrands
     /// are one power of the distance more peaked), and a point is on a triangle only within
     /// rounding of its distance to the triangle's nearest vertex (so that the gradients stay
     /// defined arbitrarily close to a vertex, where the values are the vertex's). With `exact`
     /// (the query point, for the gradients) the heights of the closed form are taken from it
     /// exactly ([`Self::exact_foot`]).
-    fn compute<V: Smooth<Scalar = T>>(
+    #[inline(always)]
+    fn compute<V: Smooth<Scalar = T>, S: pulp::Simd>(
         &self,
+        simd: S,
         diff: impl Fn(usize) -> [V; 3],
         gradients: bool,
         exact: Option<&Point<T, 3>>,
-        diffs: &mut [[V; 3]],
-        dist: &mut [V],
+        (diffs, dist): (&mut [[V; 3]], &mut [V]),
         out: &mut [V],
     ) -> Outcome<V, T> {
         for (k, (a, d)) in diffs.iter_mut().zip(dist.iter_mut()).enumerate() {
@@ -564,14 +585,11 @@ impl<T: Real> MeanValue3d<T> {
                 T::one()
             };
             let contribution = if rescale {
-                self.quadrature(&self.rules.farthest, t, &a, &d)
+                self.quadrature(simd, &self.rules.farthest, t, &a, &d)
             } else {
-                let third = cast::<T>(3.0);
-                let centre: [T; 3] = std::array::from_fn(|c| {
-                    (a[0][c].value() + a[1][c].value() + a[2][c].value()) / third
-                });
-                let q2 = (centre[0] * centre[0] + centre[1] * centre[1] + centre[2] * centre[2])
-                    / (t.radius * t.radius);
+                let sum: [T; 3] =
+                    std::array::from_fn(|c| a[0][c].value() + a[1][c].value() + a[2][c].value());
+                let q2 = (sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]) * t.inv_nine_radius2;
                 if q2 < cast::<T>(25.0) {
                     let foot = Self::foot(t, &a, &d);
                     let foot = if gradients {
@@ -590,13 +608,13 @@ impl<T: Real> MeanValue3d<T> {
                         }
                     }
                 } else if q2 < cast::<T>(256.0) * finer {
-                    self.quadrature(&self.rules.near, t, &a, &d)
+                    self.quadrature(simd, &self.rules.near, t, &a, &d)
                 } else if q2 < cast::<T>(16384.0) * finer {
-                    self.quadrature(&self.rules.middle, t, &a, &d)
+                    self.quadrature(simd, &self.rules.middle, t, &a, &d)
                 } else if q2 < cast::<T>(262144.0) * finer {
-                    self.quadrature(&self.rules.far, t, &a, &d)
+                    self.quadrature(simd, &self.rules.far, t, &a, &d)
                 } else {
-                    self.quadrature(&self.rules.farthest, t, &a, &d)
+                    self.quadrature(simd, &self.rules.farthest, t, &a, &d)
                 }
             };
             for k in 0..3 {
@@ -633,8 +651,10 @@ impl<T: Real> MeanValue3d<T> {
     }
 
     /// `t_k = h ∫_T b_k / |P - X|^4 dA` by the quadrature `rule` (`a_k = P_k - X`).
-    fn quadrature<V: Smooth<Scalar = T>>(
+    #[inline(always)]
+    fn quadrature<V: Smooth<Scalar = T>, S: pulp::Simd>(
         &self,
+        simd: S,
         rule: &Rule<T>,
         t: &Triangle<T>,
         a: &[[V; 3]; 3],
@@ -642,7 +662,7 @@ impl<T: Real> MeanValue3d<T> {
     ) -> [V; 3] {
         let near = nearest(d);
         let scale = dot(&t.normal, &a[near]).scale(t.area);
-        let acc = V::node_sum(self.arch, rule, a);
+        let acc = V::node_sum(simd, rule, a);
         acc.map(|v| v * scale)
     }
 
@@ -676,11 +696,11 @@ impl<T: Real> MeanValue3d<T> {
         let half = V::splat(cast::<T>(0.5));
         // J_e = angle subtended / distance to the line, finite when that distance vanishes.
         let j: [V; 3] = std::array::from_fn(|k| {
-            let dist = delta[k].hypot(h);
+            let dist = hypot(delta[k], h);
             let (len, s1) = (V::splat(t.length[k]), start[k]);
             let den = dist * dist + s1 * end[k];
             if den.value() > zero {
-                atan_ratio(dist * len / den) * len / den
+                (dist * len / den).atan_ratio() * len / den
             } else {
                 (dist * len).atan2(den) / dist
             }
@@ -695,7 +715,7 @@ impl<T: Real> MeanValue3d<T> {
                 }
                 let (len, s1, s2) = (V::splat(t.length[k]), start[k], end[k]);
                 let a = delta[k].abs();
-                let b = a.hypot(h);
+                let b = hypot(a, h);
                 let ab = a * b;
                 let angle = (a * len).atan2(a * a + s1 * s2);
                 let z = |s: V| s * h * h / ((a + b) * (ab + s * s));
@@ -808,6 +828,32 @@ impl<T: Real> MeanValue3d<T> {
     }
 }
 
+/// [`MeanValue3d::compute`] for one point in scalars, compiled as a whole (the quadratures'
+/// SIMD sums inlined) for the instruction set found at construction: one dispatch per point,
+/// not one per triangle.
+struct Weigh<'a, T: Real> {
+    coords: &'a MeanValue3d<T>,
+    x: &'a Point<T, 3>,
+    diffs: &'a mut [[T; 3]],
+    dist: &'a mut [T],
+    out: &'a mut [T],
+}
+
+impl<T: Real> pulp::WithSimd for Weigh<'_, T> {
+    type Output = Outcome<T, T>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Outcome<T, T> {
+        let (vertices, x) = (self.coords.shape.vertices(), self.x);
+        let diff = |k: usize| {
+            let p = &vertices[k];
+            std::array::from_fn(|c| p[c] - x[c])
+        };
+        self.coords
+            .compute(simd, diff, false, None, (self.diffs, self.dist), self.out)
+    }
+}
+
 /// `c . a` for a constant vector `c`.
 #[inline(always)]
 fn dot<V: Num>(c: &Point<V::Scalar, 3>, a: &[V; 3]) -> V {
@@ -824,6 +870,19 @@ fn norm_squared<V: Num>(a: &[V; 3]) -> V {
 #[inline(always)]
 fn norm<V: Num>(a: &[V; 3]) -> V {
     norm_squared(a).sqrt()
+}
+
+/// `sqrt(x^2 + y^2)`: from the squares where they neither overflow nor underflow (within
+/// about a unit in the last place, and several times faster than the library's `hypot`),
+/// from `hypot` elsewhere.
+#[inline(always)]
+fn hypot<V: Smooth>(x: V, y: V) -> V {
+    let m = x.value().abs().max(y.value().abs());
+    if m > cast::<V::Scalar>(1e-100) && m < cast::<V::Scalar>(1e100) {
+        (x * x + y * y).sqrt()
+    } else {
+        x.hypot(y)
+    }
 }
 
 /// The position of the smallest of three distances.
@@ -855,11 +914,13 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         let n = self.vertex_count();
         check_query(x, out, n)?;
         let (diffs, dist) = self.scratch(workspace);
-        let diff = |k: usize| {
-            let p = &self.shape.vertices()[k];
-            std::array::from_fn(|c| p[c] - x[c])
-        };
-        match self.compute(diff, false, None, diffs, dist, out) {
+        match self.arch.dispatch(Weigh {
+            coords: self,
+            x,
+            diffs,
+            dist,
+            out,
+        }) {
             Outcome::Boundary(_) => Ok(()),
             Outcome::Weights { sum, ratio } => {
                 let total = self.total(out, diffs, sum, ratio);
@@ -901,11 +962,13 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         let n = self.vertex_count();
         check_query(x, out, n)?;
         let (diffs, dist) = self.scratch(workspace);
-        let diff = |k: usize| {
-            let p = &self.shape.vertices()[k];
-            std::array::from_fn(|c| p[c] - x[c])
-        };
-        match self.compute(diff, false, None, diffs, dist, out) {
+        match self.arch.dispatch(Weigh {
+            coords: self,
+            x,
+            diffs,
+            dist,
+            out,
+        }) {
             Outcome::Boundary(location) => Err(location
                 .boundary_error(|v| self.facet_of_vertex(v))
                 .unwrap_or(EvalError::Undefined)),

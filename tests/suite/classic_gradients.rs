@@ -843,6 +843,79 @@ fn mean_value_3d_errors(
     rows
 }
 
+/// `MeanValue3d`'s values against the double-double reference ([`mvc3d_reference`]: the
+/// textbook angles, which cancel far from a triangle but keep 32 digits), relative to
+/// max(1, |lambda|), and batch rows against single points: random points (every rule of the
+/// quadrature and the closed form), next to faces and edges (1e-3 to 1e-14), next to vertices
+/// (1e-2 to 1e-12, and to 1e-300 at the dented cube's vertex at the origin), and 1e2 to 1e6
+/// sizes away (beyond, the reference itself cancels).
+#[test]
+fn mean_value_3d_values_match_the_reference_everywhere() {
+    let mut rng = Rng(47);
+    let mut worst = [0.0f64; 4];
+    for (v, f) in meshes() {
+        let c = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
+        let n = v.len();
+        let mut points: Vec<(usize, Point<f64, 3>)> = Vec::new();
+        for _ in 0..300 {
+            points.push((0, rng.point::<3>(2.5)));
+        }
+        for t in f.iter().take(12) {
+            let centre = (v[t[0]] + v[t[1]] + v[t[2]]) / 3.0;
+            let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
+            let mid = v[t[0]] * 0.6 + v[t[1]] * 0.4;
+            let inward = (v[t[2]] - mid).normalize();
+            for h in [1e-3, 1e-6, 1e-9, 1e-12, 1e-14] {
+                for x in [
+                    centre + normal * h,
+                    centre - normal * h,
+                    mid + (normal + inward) * h,
+                    mid + (normal - inward) * h,
+                    mid + (inward - normal) * h,
+                ] {
+                    points.push((1, x));
+                }
+            }
+        }
+        for p in &v {
+            let smallest = if p.amax() == 0.0 { 1e-300 } else { 1e-12 };
+            for _ in 0..3 {
+                let u = rng.unit::<3>();
+                for r in [1e-2, 1e-5, 1e-8, 1e-12, 1e-50, 1e-150, 1e-300] {
+                    if r >= smallest && p + u * r != *p {
+                        points.push((2, p + u * r));
+                    }
+                }
+            }
+        }
+        for _ in 0..20 {
+            let u = rng.unit::<3>();
+            for r in [1e2, 1e4, 1e6] {
+                points.push((3, v[0] + u * r));
+            }
+        }
+        let xs: Vec<Point<f64, 3>> = points.iter().map(|(_, x)| *x).collect();
+        let mut batch = vec![0.0; xs.len() * n];
+        c.evaluate_rows(&xs, &mut Workspace::new(), &mut batch)
+            .unwrap();
+        for ((class, x), row) in points.iter().zip(batch.chunks(n)) {
+            let (reference, _) = mvc3d_reference(&v, &f, x);
+            let l = c.coordinates(x).unwrap();
+            assert_eq!(row, &l[..], "a batch row differs from one point at {x:?}");
+            let error = gradient_error(&l, &reference);
+            // (Measured: 2.0e-14 at the random points, 1.5e-15 to 1.9e-15 at the others.)
+            let bound = if *class == 0 { 3e-14 } else { 3e-15 };
+            assert!(error < bound, "{error:e} at {x:?}:\n{l:?}\n{reference:?}");
+            worst[*class] = worst[*class].max(error);
+        }
+    }
+    eprintln!(
+        "MeanValue3d values: random {:.1e}, next to faces and edges {:.1e}, next to vertices \
+         {:.1e}, far away {:.1e}",
+        worst[0], worst[1], worst[2], worst[3]
+    );
+}
+
 #[test]
 fn mean_value_3d_gradients_match_the_reference_away_from_the_mesh() {
     let mut worst = Worst::default();

@@ -28,7 +28,7 @@
 //! (`2e-62`) the gradient is that of the point in the same direction at that distance. On a
 //! triangle or at a vertex: [`EvalError::OnBoundary`] with the triangle.
 
-use super::{dot, node_terms, MeanValue3d, Outcome, Rule, Smooth};
+use super::{atan_ratio, dot, node_terms, MeanValue3d, Outcome, Rule, Smooth};
 use crate::cast;
 use crate::classic::normalized_gradients;
 use crate::coordinates::{check_gradient_query, Workspace};
@@ -57,6 +57,11 @@ impl<T: Real, const N: usize> Smooth for Dual<T, N> {
         Dual::new(Smooth::atan(self.v), self.g.map(|g| g * d))
     }
 
+    #[inline(always)]
+    fn atan_ratio(self) -> Self {
+        atan_ratio(self)
+    }
+
     /// The angle of `(x, self)`; its gradient `(x dy - y dx) / (x^2 + y^2)` (zero at the
     /// origin).
     #[inline(always)]
@@ -75,7 +80,7 @@ impl<T: Real, const N: usize> Smooth for Dual<T, N> {
 
     /// One node at a time (their coefficients scale the duals).
     #[inline(always)]
-    fn node_sum(_: pulp::Arch, rule: &Rule<T>, a: &[[Self; 3]; 3]) -> [Self; 3] {
+    fn node_sum<S: pulp::Simd>(_: S, rule: &Rule<T>, a: &[[Self; 3]; 3]) -> [Self; 3] {
         let mut acc = [Self::zero(); 3];
         for nodes in rule {
             for i in 0..LANES {
@@ -145,7 +150,7 @@ impl<T: Real> MeanValue3d<T> {
             }
         };
         let exact = pulled.is_none().then_some(x);
-        match self.compute(diff, true, exact, diffs, dist, weights) {
+        match self.compute(pulp::Scalar, diff, true, exact, (diffs, dist), weights) {
             Outcome::Boundary(Location::Facet(facet)) => Err(EvalError::OnBoundary { facet }),
             Outcome::Boundary(Location::Vertex(v)) => Err(EvalError::OnBoundary {
                 facet: self.facet_of_vertex(v),
