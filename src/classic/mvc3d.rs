@@ -12,6 +12,7 @@ use crate::shape::{power_of_two_scale, ControlShape};
 use crate::tolerance;
 use crate::{cast, Point, Real};
 use std::collections::HashMap;
+use std::ops::{Add, Mul};
 
 mod gradient;
 mod twofold;
@@ -75,6 +76,10 @@ struct Triangle<T: Real> {
     length: [T; 3],
     /// Distance of vertex `k` from edge `k`.
     height: [T; 3],
+    /// The unit vector in the plane perpendicular to edge 2 (`p_0` to `p_1`, `along[2]`),
+    /// towards `p_2`, and `p_2 - p_0` in these two directions ([`InPlane`]).
+    across: Point<T, 3>,
+    apex: [T; 2],
     area: T,
     /// The largest distance of a vertex from the centroid: distances are measured in it.
     radius: T,
@@ -120,14 +125,16 @@ fn chunked<T: Real>(nodes: &[([T; 3], T)]) -> Rule<T> {
 }
 
 /// What multiplies the formulas' numbers `U` at a quadrature node: the nodes' barycentric
-/// coordinates and weights, [`LANES`] nodes at a time for a scalar (`U = Lanes<T>`, the
-/// point's differences splat), one node at a time for a dual number (`U = Dual<T, N>`: a
-/// constant, which scales).
-pub(crate) trait Coefficient<U>: Copy {
+/// coordinates and weights and the triangle's shape, [`LANES`] nodes at a time for a scalar
+/// (`U = Lanes<T>`, the point's offsets splat), one node at a time for a dual number
+/// (`U = Dual<T, N>`: a constant, which scales).
+pub(crate) trait Coefficient<U>: Copy + Add<Output = Self> + Mul<Output = Self> {
     /// `self * u`.
     fn times(self, u: U) -> U;
     /// `self / u`.
     fn over(self, u: U) -> U;
+    /// `self` as a `U`.
+    fn lift(self) -> U;
 }
 
 impl<T: Real> Coefficient<Lanes<T>> for Lanes<T> {
@@ -138,6 +145,10 @@ impl<T: Real> Coefficient<Lanes<T>> for Lanes<T> {
     #[inline(always)]
     fn over(self, u: Lanes<T>) -> Lanes<T> {
         self / u
+    }
+    #[inline(always)]
+    fn lift(self) -> Lanes<T> {
+        self
     }
 }
 
@@ -150,15 +161,35 @@ impl<T: Real, const N: usize> Coefficient<Dual<T, N>> for T {
     fn over(self, u: Dual<T, N>) -> Dual<T, N> {
         Dual::splat(self) / u
     }
+    #[inline(always)]
+    fn lift(self) -> Dual<T, N> {
+        Dual::splat(self)
+    }
+}
+
+/// A triangle as the quadratures see it from `X`, in the frame of its plane with `p_0` at the
+/// origin and `p_1` on the first axis (`p_1 = (edge, 0)`, `p_2 = apex`): `offset`, the
+/// position of `p_0` from the foot of `X`; `h2`, the squared height of `X` over the plane.
+/// So `|P - X|^2 = |p - p_0 + offset|^2 + h2` at a point `p` of the triangle.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct InPlane<C, U> {
+    edge: C,
+    apex: [C; 2],
+    offset: [U; 2],
+    h2: U,
 }
 
 /// The integrand of `t_k` at a node with barycentric coordinates `b` and weight `w`, `w b_k /
-/// |P - X|^4` (`a_k = P_k - X`): the one formula of every quadrature.
+/// |P - X|^4`: the one formula of every quadrature (17 operations and a division).
 #[inline(always)]
-pub(crate) fn node_terms<U: Num, C: Coefficient<U>>(a: &[[U; 3]; 3], b: [C; 3], w: C) -> [U; 3] {
-    let aq: [U; 3] =
-        std::array::from_fn(|c| b[0].times(a[0][c]) + b[1].times(a[1][c]) + b[2].times(a[2][c]));
-    let r2 = norm_squared(&aq);
+pub(crate) fn node_terms<U: Num, C: Coefficient<U>>(
+    plane: &InPlane<C, U>,
+    b: [C; 3],
+    w: C,
+) -> [U; 3] {
+    let u = (b[1] * plane.edge + b[2] * plane.apex[0]).lift() + plane.offset[0];
+    let v = (b[2] * plane.apex[1]).lift() + plane.offset[1];
+    let r2 = (u * u + v * v) + plane.h2;
     let f = w.over(r2 * r2);
     std::array::from_fn(|k| b[k].times(f))
 }
@@ -170,7 +201,7 @@ pub(crate) fn node_terms<U: Num, C: Coefficient<U>>(a: &[[U; 3]; 3], b: [C; 3], 
 /// the processor has (`pulp`'s run-time dispatch).
 struct NodeSum<'a, T> {
     rule: &'a Rule<T>,
-    a: &'a [[T; 3]; 3],
+    plane: InPlane<T, T>,
 }
 
 impl<T: Real> pulp::WithSimd for NodeSum<'_, T> {
@@ -178,11 +209,16 @@ impl<T: Real> pulp::WithSimd for NodeSum<'_, T> {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) -> [Lanes<T>; 3] {
-        let a: [[Lanes<T>; 3]; 3] =
-            std::array::from_fn(|i| std::array::from_fn(|c| Lanes::splat(self.a[i][c])));
+        let p = self.plane;
+        let plane = InPlane {
+            edge: Lanes::splat(p.edge),
+            apex: p.apex.map(Lanes::splat),
+            offset: p.offset.map(Lanes::splat),
+            h2: Lanes::splat(p.h2),
+        };
         let mut acc = [Lanes::zero(); 3];
         for nodes in self.rule {
-            let terms = node_terms(&a, nodes.b, nodes.w);
+            let terms = node_terms(&plane, nodes.b, nodes.w);
             for k in 0..3 {
                 acc[k] = acc[k] + terms[k];
             }
@@ -238,10 +274,13 @@ pub(crate) trait Smooth: Num<Mask = bool> {
     /// `atan(self) / self`: for a scalar the quotient itself (it does not cancel), for a dual
     /// number [`atan_ratio`], whose derivative does not cancel either.
     fn atan_ratio(self) -> Self;
-    /// The sum of [`node_terms`] over the nodes of `rule` (`a_k = P_k - X`), inside a function
-    /// compiled for `simd`'s instruction set.
-    fn node_sum<S: pulp::Simd>(simd: S, rule: &Rule<Self::Scalar>, a: &[[Self; 3]; 3])
-        -> [Self; 3];
+    /// The sum of [`node_terms`] over the nodes of `rule`, inside a function compiled for
+    /// `simd`'s instruction set.
+    fn node_sum<S: pulp::Simd>(
+        simd: S,
+        rule: &Rule<Self::Scalar>,
+        plane: InPlane<Self::Scalar, Self>,
+    ) -> [Self; 3];
 }
 
 impl<T: Real> Smooth for T {
@@ -273,8 +312,8 @@ impl<T: Real> Smooth for T {
     }
     /// See [`NodeSum`].
     #[inline(always)]
-    fn node_sum<S: pulp::Simd>(simd: S, rule: &Rule<T>, a: &[[T; 3]; 3]) -> [T; 3] {
-        let acc = simd.vectorize(NodeSum { rule, a });
+    fn node_sum<S: pulp::Simd>(simd: S, rule: &Rule<T>, plane: InPlane<T, T>) -> [T; 3] {
+        let acc = simd.vectorize(NodeSum { rule, plane });
         std::array::from_fn(|k| (acc[k].0[0] + acc[k].0[1]) + (acc[k].0[2] + acc[k].0[3]))
     }
 }
@@ -481,6 +520,8 @@ impl<T: Real> MeanValue3d<T> {
                     outward,
                     length,
                     height,
+                    across: -outward[2],
+                    apex: [(p[2] - p[0]).dot(&along[2]), height[2]],
                     area: double_area / cast::<T>(2.0),
                     radius,
                     inv_nine_radius2: T::one() / (cast::<T>(9.0) * radius * radius),
@@ -585,7 +626,7 @@ impl<T: Real> MeanValue3d<T> {
                 T::one()
             };
             let contribution = if rescale {
-                self.quadrature(simd, &self.rules.farthest, t, &a, &d)
+                self.quadrature(simd, &self.rules.farthest, t, &a, &d, ratio)
             } else {
                 let sum: [T; 3] =
                     std::array::from_fn(|c| a[0][c].value() + a[1][c].value() + a[2][c].value());
@@ -608,13 +649,13 @@ impl<T: Real> MeanValue3d<T> {
                         }
                     }
                 } else if q2 < cast::<T>(256.0) * finer {
-                    self.quadrature(simd, &self.rules.near, t, &a, &d)
+                    self.quadrature(simd, &self.rules.near, t, &a, &d, ratio)
                 } else if q2 < cast::<T>(16384.0) * finer {
-                    self.quadrature(simd, &self.rules.middle, t, &a, &d)
+                    self.quadrature(simd, &self.rules.middle, t, &a, &d, ratio)
                 } else if q2 < cast::<T>(262144.0) * finer {
-                    self.quadrature(simd, &self.rules.far, t, &a, &d)
+                    self.quadrature(simd, &self.rules.far, t, &a, &d, ratio)
                 } else {
-                    self.quadrature(simd, &self.rules.farthest, t, &a, &d)
+                    self.quadrature(simd, &self.rules.farthest, t, &a, &d, ratio)
                 }
             };
             for k in 0..3 {
@@ -659,10 +700,17 @@ impl<T: Real> MeanValue3d<T> {
         t: &Triangle<T>,
         a: &[[V; 3]; 3],
         d: &[V; 3],
+        ratio: T,
     ) -> [V; 3] {
-        let near = nearest(d);
-        let scale = dot(&t.normal, &a[near]).scale(t.area);
-        let acc = V::node_sum(simd, rule, a);
+        let h = dot(&t.normal, &a[nearest(d)]);
+        let plane = InPlane {
+            edge: t.length[2] * ratio,
+            apex: t.apex.map(|c| c * ratio),
+            offset: [dot(&t.along[2], &a[0]), dot(&t.across, &a[0])],
+            h2: h * h,
+        };
+        let acc = V::node_sum(simd, rule, plane);
+        let scale = h.scale(t.area);
         acc.map(|v| v * scale)
     }
 

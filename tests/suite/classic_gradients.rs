@@ -847,8 +847,9 @@ fn mean_value_3d_errors(
 /// textbook angles, which cancel far from a triangle but keep 32 digits), relative to
 /// max(1, |lambda|), and batch rows against single points: random points (every rule of the
 /// quadrature and the closed form), next to faces and edges (1e-3 to 1e-14), next to vertices
-/// (1e-2 to 1e-12, and to 1e-300 at the dented cube's vertex at the origin), and 1e2 to 1e6
-/// sizes away (beyond, the reference itself cancels).
+/// (1e-2 to 1e-12, and to 1e-300 at the dented cube's vertex at the origin), and 1e2 to 1e8
+/// sizes away (beyond 2^20 the differences are rescaled; beyond 1e8 the reference itself
+/// cancels).
 #[test]
 fn mean_value_3d_values_match_the_reference_everywhere() {
     let mut rng = Rng(47);
@@ -890,7 +891,7 @@ fn mean_value_3d_values_match_the_reference_everywhere() {
         }
         for _ in 0..20 {
             let u = rng.unit::<3>();
-            for r in [1e2, 1e4, 1e6] {
+            for r in [1e2, 1e4, 1e6, 1e8] {
                 points.push((3, v[0] + u * r));
             }
         }
@@ -903,8 +904,9 @@ fn mean_value_3d_values_match_the_reference_everywhere() {
             let l = c.coordinates(x).unwrap();
             assert_eq!(row, &l[..], "a batch row differs from one point at {x:?}");
             let error = gradient_error(&l, &reference);
-            // (Measured: 2.0e-14 at the random points, 1.5e-15 to 1.9e-15 at the others.)
-            let bound = if *class == 0 { 3e-14 } else { 3e-15 };
+            // (Measured: 2.0e-14 at the random points; 1.5e-15 to 1.9e-15 next to the mesh and
+            // up to 1e6 sizes away, 2.6e-13 at 1e8, where the coordinates are about 1e7.)
+            let bound = [3e-14, 3e-15, 3e-15, 4e-13][*class];
             assert!(error < bound, "{error:e} at {x:?}:\n{l:?}\n{reference:?}");
             worst[*class] = worst[*class].max(error);
         }

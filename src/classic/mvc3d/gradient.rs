@@ -28,7 +28,7 @@
 //! (`2e-62`) the gradient is that of the point in the same direction at that distance. On a
 //! triangle or at a vertex: [`EvalError::OnBoundary`] with the triangle.
 
-use super::{atan_ratio, dot, node_terms, MeanValue3d, Outcome, Rule, Smooth};
+use super::{atan_ratio, dot, node_terms, InPlane, MeanValue3d, Outcome, Rule, Smooth};
 use crate::cast;
 use crate::classic::normalized_gradients;
 use crate::coordinates::{check_gradient_query, Workspace};
@@ -80,11 +80,11 @@ impl<T: Real, const N: usize> Smooth for Dual<T, N> {
 
     /// One node at a time (their coefficients scale the duals).
     #[inline(always)]
-    fn node_sum<S: pulp::Simd>(_: S, rule: &Rule<T>, a: &[[Self; 3]; 3]) -> [Self; 3] {
+    fn node_sum<S: pulp::Simd>(_: S, rule: &Rule<T>, plane: InPlane<T, Self>) -> [Self; 3] {
         let mut acc = [Self::zero(); 3];
         for nodes in rule {
             for i in 0..LANES {
-                let terms = node_terms(a, nodes.b.map(|b| b.0[i]), nodes.w.0[i]);
+                let terms = node_terms(&plane, nodes.b.map(|b| b.0[i]), nodes.w.0[i]);
                 for k in 0..3 {
                     acc[k] = acc[k] + terms[k];
                 }
