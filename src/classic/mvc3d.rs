@@ -876,29 +876,33 @@ impl<T: Real> MeanValue3d<T> {
     }
 }
 
-/// [`MeanValue3d::compute`] for one point in scalars, compiled as a whole (the quadratures'
-/// SIMD sums inlined) for the instruction set found at construction: one dispatch per point,
-/// not one per triangle.
-struct Weigh<'a, T: Real> {
+/// [`MeanValue3d::compute`] for one point (scalars, or duals for the gradients), compiled as a
+/// whole (the quadratures' SIMD sums inlined) for the instruction set found at construction:
+/// one dispatch per point, not one per triangle.
+struct Weigh<'a, T: Real, V, F> {
     coords: &'a MeanValue3d<T>,
-    x: &'a Point<T, 3>,
-    diffs: &'a mut [[T; 3]],
-    dist: &'a mut [T],
-    out: &'a mut [T],
+    /// `P_k - X` (in the user's units).
+    diff: F,
+    gradients: bool,
+    exact: Option<&'a Point<T, 3>>,
+    diffs: &'a mut [[V; 3]],
+    dist: &'a mut [V],
+    out: &'a mut [V],
 }
 
-impl<T: Real> pulp::WithSimd for Weigh<'_, T> {
-    type Output = Outcome<T, T>;
+impl<T: Real, V: Smooth<Scalar = T>, F: Fn(usize) -> [V; 3]> pulp::WithSimd for Weigh<'_, T, V, F> {
+    type Output = Outcome<V, T>;
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, simd: S) -> Outcome<T, T> {
-        let (vertices, x) = (self.coords.shape.vertices(), self.x);
-        let diff = |k: usize| {
-            let p = &vertices[k];
-            std::array::from_fn(|c| p[c] - x[c])
-        };
-        self.coords
-            .compute(simd, diff, false, None, (self.diffs, self.dist), self.out)
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Outcome<V, T> {
+        self.coords.compute(
+            simd,
+            self.diff,
+            self.gradients,
+            self.exact,
+            (self.diffs, self.dist),
+            self.out,
+        )
     }
 }
 
@@ -962,9 +966,12 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         let n = self.vertex_count();
         check_query(x, out, n)?;
         let (diffs, dist) = self.scratch(workspace);
+        let vertices = self.shape.vertices();
         match self.arch.dispatch(Weigh {
             coords: self,
-            x,
+            diff: |k: usize| std::array::from_fn(|c| vertices[k][c] - x[c]),
+            gradients: false,
+            exact: None,
             diffs,
             dist,
             out,
@@ -1010,9 +1017,12 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         let n = self.vertex_count();
         check_query(x, out, n)?;
         let (diffs, dist) = self.scratch(workspace);
+        let vertices = self.shape.vertices();
         match self.arch.dispatch(Weigh {
             coords: self,
-            x,
+            diff: |k: usize| std::array::from_fn(|c| vertices[k][c] - x[c]),
+            gradients: false,
+            exact: None,
             diffs,
             dist,
             out,

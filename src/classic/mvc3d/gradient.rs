@@ -28,13 +28,15 @@
 //! (`2e-62`) the gradient is that of the point in the same direction at that distance. On a
 //! triangle or at a vertex: [`EvalError::OnBoundary`] with the triangle.
 
-use super::{atan_ratio, dot, node_terms, InPlane, MeanValue3d, Outcome, Rule, Smooth};
+use super::{
+    atan_ratio, dot, node_terms, Coefficient, InPlane, MeanValue3d, Outcome, Rule, Smooth, Weigh,
+};
 use crate::cast;
 use crate::classic::normalized_gradients;
 use crate::coordinates::{check_gradient_query, Workspace};
 use crate::dual::Dual;
 use crate::error::EvalError;
-use crate::lanes::LANES;
+use crate::lanes::Lanes;
 use crate::located::Location;
 use crate::num::Num;
 use crate::tolerance::largest_finite;
@@ -78,16 +80,58 @@ impl<T: Real, const N: usize> Smooth for Dual<T, N> {
         )
     }
 
-    /// One node at a time (their coefficients scale the duals).
+    /// [`LANES`] nodes at a time, as for a scalar ([`DualNodeSum`]).
     #[inline(always)]
-    fn node_sum<S: pulp::Simd>(_: S, rule: &Rule<T>, plane: InPlane<T, Self>) -> [Self; 3] {
-        let mut acc = [Self::zero(); 3];
-        for nodes in rule {
-            for i in 0..LANES {
-                let terms = node_terms(&plane, nodes.b.map(|b| b.0[i]), nodes.w.0[i]);
-                for k in 0..3 {
-                    acc[k] = acc[k] + terms[k];
-                }
+    fn node_sum<S: pulp::Simd>(simd: S, rule: &Rule<T>, plane: InPlane<T, Self>) -> [Self; 3] {
+        let acc = simd.vectorize(DualNodeSum { rule, plane });
+        let sum = |l: Lanes<T>| (l.0[0] + l.0[1]) + (l.0[2] + l.0[3]);
+        acc.map(|d| Dual::new(sum(d.v), d.g.map(sum)))
+    }
+}
+
+/// The nodes' coefficients for [`LANES`] nodes side by side, multiplying duals whose values
+/// and derivatives are [`Lanes`].
+impl<T: Real, const N: usize> Coefficient<Dual<Lanes<T>, N>> for Lanes<T> {
+    #[inline(always)]
+    fn times(self, u: Dual<Lanes<T>, N>) -> Dual<Lanes<T>, N> {
+        Dual::new(u.v * self, u.g.map(|g| g * self))
+    }
+    #[inline(always)]
+    fn over(self, u: Dual<Lanes<T>, N>) -> Dual<Lanes<T>, N> {
+        Dual::new(self, [Lanes::zero(); N]) / u
+    }
+    #[inline(always)]
+    fn lift(self) -> Dual<Lanes<T>, N> {
+        Dual::new(self, [Lanes::zero(); N])
+    }
+}
+
+/// [`Smooth::node_sum`] for a dual number: [`LANES`] nodes at a time (`Dual<Lanes<T>, N>`), in
+/// [`LANES`] partial sums added pairwise by the caller, compiled for the instruction set the
+/// point's dispatch found ([`super::Weigh`]).
+struct DualNodeSum<'a, T: Real, const N: usize> {
+    rule: &'a Rule<T>,
+    plane: InPlane<T, Dual<T, N>>,
+}
+
+impl<T: Real, const N: usize> pulp::WithSimd for DualNodeSum<'_, T, N> {
+    type Output = [Dual<Lanes<T>, N>; 3];
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> [Dual<Lanes<T>, N>; 3] {
+        let p = self.plane;
+        let splat = |d: Dual<T, N>| Dual::new(Lanes::splat(d.v), d.g.map(Lanes::splat));
+        let plane = InPlane {
+            edge: Lanes::splat(p.edge),
+            apex: p.apex.map(Lanes::splat),
+            offset: p.offset.map(splat),
+            h2: splat(p.h2),
+        };
+        let mut acc = [Dual::new(Lanes::zero(), [Lanes::zero(); N]); 3];
+        for nodes in self.rule {
+            let terms = node_terms(&plane, nodes.b, nodes.w);
+            for k in 0..3 {
+                acc[k] = acc[k] + terms[k];
             }
         }
         acc
@@ -150,7 +194,15 @@ impl<T: Real> MeanValue3d<T> {
             }
         };
         let exact = pulled.is_none().then_some(x);
-        match self.compute(pulp::Scalar, diff, true, exact, (diffs, dist), weights) {
+        match self.arch.dispatch(Weigh {
+            coords: self,
+            diff,
+            gradients: true,
+            exact,
+            diffs,
+            dist,
+            out: weights,
+        }) {
             Outcome::Boundary(Location::Facet(facet)) => Err(EvalError::OnBoundary { facet }),
             Outcome::Boundary(Location::Vertex(v)) => Err(EvalError::OnBoundary {
                 facet: self.facet_of_vertex(v),
