@@ -11,8 +11,8 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use gbc::batch::{evaluate_batch, gradient_batch, par_evaluate_batch};
 use gbc::shapes::SplitMix64;
 use gbc::{
-    shapes, BarycentricCoordinates, ControlShape, FloaterHormannKos, MeanValue2d, Point, Weighting,
-    Workspace, YanSchaefer,
+    shapes, BarycentricCoordinates, ControlShape, FloaterHormannKos, MeanValue2d, MeanValue3d,
+    Point, Weighting, Workspace, YanSchaefer,
 };
 use std::f64::consts::PI;
 use std::time::Duration;
@@ -192,11 +192,14 @@ fn bench_3d(c: &mut Criterion) {
     for levels in [1usize, 2, 3] {
         let (v, f) = shapes::icosphere(levels);
         let name = format!("icosphere{}", v.len());
-        let ys = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
+        let ys = YanSchaefer::standard(ControlShape::new(v.clone(), f.clone()).unwrap()).unwrap();
         if levels == 2 {
             run_one_by_one(c, "3d/ys_c1_beta1", name.clone(), &ys, &pts);
         }
-        run(c, "3d/ys_c1_beta1", name, &ys, &pts);
+        run(c, "3d/ys_c1_beta1", name.clone(), &ys, &pts);
+        // (2 000 of the points: a point costs 15 to 80 us here, against 0.6 to 11 above.)
+        let mv = MeanValue3d::new(v, f).unwrap();
+        run(c, "3d/mean_value", name, &mv, &pts[..2_000]);
     }
 }
 
@@ -275,13 +278,17 @@ fn run_gradients<const N: usize, C: BarycentricCoordinates<f64, N>>(
 }
 
 /// The gradients' fixed workloads: the 128-gon (c = 1, beta = 1), the 162-vertex icosphere,
-/// the 4D cross-polytope, with the values' points.
+/// the 4D cross-polytope, with the values' points; and `MeanValue3d` on the icosphere (2 000
+/// of the points).
 fn bench_gradients(c: &mut Criterion) {
     let ys = YanSchaefer::standard(ControlShape::polygon(polygon(128, false)).unwrap()).unwrap();
     run_gradients(c, "regular128", &ys, &points::<2>(100_000));
     let (v, f) = shapes::icosphere(2);
     let ys = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
     run_gradients(c, "icosphere162", &ys, &points::<3>(20_000));
+    let (v, f) = shapes::icosphere(2);
+    let mv = MeanValue3d::new(v, f).unwrap();
+    run_gradients(c, "mean_value_icosphere162", &mv, &points::<3>(2_000));
     let (v, f) = shapes::cross_polytope::<f64, 4>();
     let ys = YanSchaefer::standard(ControlShape::new(v, f).unwrap()).unwrap();
     run_gradients(c, "cross4", &ys, &points::<4>(10_000));

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Prints the results of `cargo bench --bench gbc` (criterion's target/criterion/*/new) as the
-README's table rows: ns per point (1 thread), ns per point per vertex (2D) or pair (N-D),
+README's table rows: ns per point (1 thread), ns per point per vertex (2D), pair (N-D) or
+triangle (3D mean value coordinates),
 ns per point (2 threads), speed-up. Run it after `cargo bench --bench gbc`.
 
 Usage: python3 benches/report.py [target/criterion]
@@ -15,6 +16,8 @@ UNITS = {
     "icosphere42": 120, "icosphere162": 480, "icosphere642": 1920,
     "three_fins176": 420, "cross4": 32, "cross5": 80, "random4d_256": 512,
 }
+# Triangles of the icospheres (the unit of `3d/mean_value`).
+TRIANGLES = {"icosphere42": 80, "icosphere162": 320, "icosphere642": 1280}
 
 
 def ns_per_point(path):
@@ -37,6 +40,8 @@ def main():
             units = UNITS.get(name)
             if units is None:
                 units = int("".join(c for c in name if c.isdigit()))
+            if group.name.endswith("mean_value") and name in TRIANGLES:
+                units = TRIANGLES[name]  # per point per triangle for MeanValue3d
             if group.name == "scaling_points":
                 units = 128  # the star 128-gon at growing point counts
             one_dir = group / "one_by_one" / name
