@@ -23,6 +23,18 @@ pub(crate) fn smallest_normal<T: Real>() -> T {
     cast::<T>(4.0) / largest_finite::<T>()
 }
 
+/// Where `sqrt(x^2 + y^2)` may be taken from the squares (3D mean value coordinates' `hypot`):
+/// the larger of `|x|`, `|y|` between `2 sqrt(smallest normal)` and `sqrt(largest finite) / 4`,
+/// so that its square is normal and the sum of both squares finite (about 3e-154 to 3e153 in
+/// f64, 2e-19 to 5e18 in f32).
+#[inline]
+pub(crate) fn hypot_from_squares<T: Real>() -> (T, T) {
+    (
+        cast::<T>(2.0) * smallest_normal::<T>().sqrt(),
+        largest_finite::<T>().sqrt() / cast::<T>(4.0),
+    )
+}
+
 /// `eps^2`: a query point is **on a facet** (and gets the facet's barycentric coordinates)
 /// where the facet's `d` is at most this (the family), or where the doubled area of the
 /// triangle `(X, edge)` is at most this times the product of the distances to the edge's ends

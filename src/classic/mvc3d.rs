@@ -924,13 +924,14 @@ fn norm<V: Num>(a: &[V; 3]) -> V {
     norm_squared(a).sqrt()
 }
 
-/// `sqrt(x^2 + y^2)`: from the squares where they neither overflow nor underflow (within
-/// about a unit in the last place, and several times faster than the library's `hypot`),
-/// from `hypot` elsewhere.
+/// `sqrt(x^2 + y^2)`: from the squares where they neither overflow nor underflow
+/// ([`tolerance::hypot_from_squares`]; within about a unit in the last place, and several
+/// times faster than the library's `hypot`), from `hypot` elsewhere.
 #[inline(always)]
 fn hypot<V: Smooth>(x: V, y: V) -> V {
     let m = x.value().abs().max(y.value().abs());
-    if m > cast::<V::Scalar>(1e-100) && m < cast::<V::Scalar>(1e100) {
+    let (low, high) = tolerance::hypot_from_squares::<V::Scalar>();
+    if m > low && m < high {
         (x * x + y * y).sqrt()
     } else {
         x.hypot(y)
