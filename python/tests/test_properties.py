@@ -82,11 +82,7 @@ def test_partition_of_unity(case):
     assert lam.dtype == coords.dtype and lam.shape == (len(X), len(V))
     # (The sum in float64: the coordinates' error, not that of a float32 sum of them.)
     total = lam.astype(np.float64).sum(axis=1)
-    # 3D mean value coordinates in float32 lose up to about 870 ulps at rare points outside the
-    # octahedron (the worst of 200 000 points in [-1.5, 1.5]^3, the same at 31db415 and after;
-    # a known defect, see the README's Accuracy section): 1024 ulps for them.
-    scale = 16 if label == "mean value 3d" and coords.dtype == np.float32 else 1
-    assert np.abs(total - 1).max() <= scale * tol(coords) * max(1, np.abs(lam).max())
+    assert np.abs(total - 1).max() <= tol(coords) * max(1, np.abs(lam).max())
 
 
 def test_linear_precision(case):

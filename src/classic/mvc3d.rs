@@ -80,6 +80,11 @@ struct Triangle<T: Real> {
     /// towards `p_2`, and `p_2 - p_0` in these two directions ([`InPlane`]).
     across: Point<T, 3>,
     apex: [T; 2],
+    /// `along` and `outward` in that frame (`along[2]`, `across`): the foot's distances from
+    /// the edges and positions along them from one in-plane position per vertex
+    /// ([`MeanValue3d::foot`]).
+    flat_along: [[T; 2]; 3],
+    flat_outward: [[T; 2]; 3],
     area: T,
     /// The largest distance of a vertex from the centroid: distances are measured in it.
     radius: T,
@@ -96,6 +101,9 @@ struct Triangle<T: Real> {
     normal_length: T,
     exact_outward: [[Twofold<T>; 3]; 3],
     outward_length: [T; 3],
+    /// Each edge, `p_{k+2} - p_{k+1}`, in twice the working precision: the positions of the
+    /// gradients' query points along it (its length is `length[k]`).
+    exact_edge: [[Twofold<T>; 3]; 3],
 }
 
 /// A quadrature rule on a triangle: barycentric coordinates of the nodes and weights summing
@@ -372,6 +380,57 @@ fn atan_deficit<V: Smooth>(z: V) -> V {
     }
 }
 
+/// `K = ∫_{s_1}^{s_2} ds / ((a^2 + s^2) (b^2 + s^2))` where the foot is beyond an end of the
+/// edge (`s_1 s_2 > 0`) and near its line (`b <= |s|/8` on the whole edge): the series in
+/// `t = 1/s`, `K = ∫ t^2 dt / ((1 + a^2 t^2) (1 + b^2 t^2)) = sum_n (-1)^n h_n(a^2, b^2)
+/// (t_2^(2n+3) - t_1^(2n+3)) / (2n + 3)` (`h_n` the complete symmetric polynomial), each
+/// power difference as `(t_2 - t_1)` times a sum of positive terms. Its terms fall at least
+/// like `(n + 1) (b / |s|)^(2n)` and alternate, and nothing underflows: the partial fractions
+/// of [`MeanValue3d::closed_form`] divide by `b (a + b)` (the coordinates were undefined
+/// within `1e-154` of such a line) and lose `(s / b)^2` of `K`'s digits there (which `delta`
+/// and `h` multiply away in the values).
+fn beyond_the_end<V: Smooth>(a2: V, b2: V, s1: V, s2: V, len: V) -> V {
+    let (near, far) = if s1.value() > V::Scalar::zero() {
+        (s1, s2)
+    } else {
+        (-s2, -s1)
+    };
+    let inv_near2 = V::one() / (near * near);
+    // In units of `t_2 = 1 / near`: x = b^2 t_2^2 <= 1/64, y = a^2 t_2^2 <= x, rho = t_1 / t_2.
+    let (x, y, rho) = (b2 * inv_near2, a2 * inv_near2, near / far);
+    let rho2 = rho * rho;
+    let terms = beyond_the_end_terms(x.value());
+    // h_n (in units of t_2^(2n)), e_(2n+3) = (1 - rho^(2n+3)) / (1 - rho) and rho^(2n+1).
+    let (mut h, mut y_n) = (V::one(), V::one());
+    let mut e = V::one() + rho + rho2;
+    let mut rho_n = rho * rho2;
+    let mut sum = e.scale(cast::<V::Scalar>(1.0 / 3.0));
+    for n in 1..terms {
+        y_n = y_n * y;
+        h = x * h + y_n;
+        e = e + rho_n * (V::one() + rho);
+        rho_n = rho_n * rho2;
+        let c = cast::<V::Scalar>(1.0 / (2 * n + 3) as f64);
+        let term = (h * e).scale(c);
+        sum = if n % 2 == 1 { sum - term } else { sum + term };
+    }
+    // (t_2 - t_1) t_2^2 = len / (near far near^2).
+    len * inv_near2 / (near * far) * sum
+}
+
+/// How many terms [`beyond_the_end`] sums for `x = (b / near)^2 <= 1/64`: the smallest `N`
+/// with `(N + 1)^2 x^N` below a quarter of the type's epsilon (the extra `N + 1` for the
+/// derivatives of dual numbers), at most 40 (11 in `f64` at `x = 1/64`).
+fn beyond_the_end_terms<T: Real>(x: T) -> usize {
+    let bound = T::default_epsilon() * cast::<T>(0.25);
+    let (mut n, mut power) = (1usize, x);
+    while n < 40 && cast::<T>(((n + 1) * (n + 1)) as f64) * power >= bound {
+        power *= x;
+        n += 1;
+    }
+    n
+}
+
 /// Gauss–Legendre nodes and weights on `[0, 1]` (weights summing to 1), by Newton's method
 /// on the Legendre polynomial.
 fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
@@ -522,6 +581,8 @@ impl<T: Real> MeanValue3d<T> {
                     height,
                     across: -outward[2],
                     apex: [(p[2] - p[0]).dot(&along[2]), height[2]],
+                    flat_along: along.map(|e| [e.dot(&along[2]), -e.dot(&outward[2])]),
+                    flat_outward: outward.map(|e| [e.dot(&along[2]), -e.dot(&outward[2])]),
                     area: double_area / cast::<T>(2.0),
                     radius,
                     inv_nine_radius2: T::one() / (cast::<T>(9.0) * radius * radius),
@@ -530,6 +591,7 @@ impl<T: Real> MeanValue3d<T> {
                     outward_length: exact_outward.map(|m| value(&m).norm()),
                     exact_normal,
                     exact_outward,
+                    exact_edge: std::array::from_fn(|k| side((k + 1) % 3, (k + 2) % 3)),
                 }
             })
             .collect();
@@ -753,24 +815,42 @@ impl<T: Real> MeanValue3d<T> {
                 (dist * len).atan2(den) / dist
             }
         });
-        let i0 = if delta.iter().all(|e| e.value() >= zero) {
+        // The first form's terms are smooth in the foot, the second's turn with its direction
+        // next to a vertex (their derivatives cancel there as `1 / r`); the first cancels only
+        // where the foot is outside by much more than `h`.
+        let i0 = if delta.iter().all(|e| e.value() >= -half.value() * h.value()) {
             (0..3).fold(V::zero(), |acc, k| acc + delta[k] * j[k]) / (two * h * h)
         } else {
             let mut sum = V::zero();
             for k in 0..3 {
-                if delta[k].value() == zero {
-                    continue;
-                }
                 let (len, s1, s2) = (V::splat(t.length[k]), start[k], end[k]);
                 let a = delta[k].abs();
                 let b = hypot(a, h);
-                let ab = a * b;
-                let angle = (a * len).atan2(a * a + s1 * s2);
-                let z = |s: V| s * h * h / ((a + b) * (ab + s * s));
-                let (q1, q2) = (ab + s1 * s1, ab + s2 * s2);
-                let diff = len * (ab - s1 * s2) / (q1 * q2)
-                    - (s2 * atan_deficit(z(s2)) / q2 - s1 * atan_deficit(z(s1)) / q1);
-                sum = sum + delta[k] * (angle + a * diff) / (ab * (a + b));
+                let near = s1.value().abs().min(s2.value().abs());
+                let beyond = s1.value() * s2.value() > zero;
+                let k_e = if beyond && b.value() <= near * cast::<T>(0.125) {
+                    beyond_the_end(a * a, b * b, s1, s2, len)
+                } else {
+                    // (K_e is even in a and smooth at a = 0 beyond the ends: with `angle / a`
+                    // from `atan(u) / u` there, so that delta_e = 0 keeps its derivative; not
+                    // beyond u = 1, where the derivatives of `u` and `1 / den` cancel.)
+                    let den = a * a + s1 * s2;
+                    let angle_over_a = if den.value() >= a.value() * t.length[k] {
+                        (a * len / den).atan_ratio() * len / den
+                    } else if a.value() > zero {
+                        (a * len).atan2(den) / a
+                    } else {
+                        // (On the edge's segment: the first form's case, not this one.)
+                        continue;
+                    };
+                    let ab = a * b;
+                    let z = |s: V| s * h * h / ((a + b) * (ab + s * s));
+                    let (q1, q2) = (ab + s1 * s1, ab + s2 * s2);
+                    let diff = len * (ab - s1 * s2) / (q1 * q2)
+                        - (s2 * atan_deficit(z(s2)) / q2 - s1 * atan_deficit(z(s1)) / q1);
+                    (angle_over_a + diff) / (b * (a + b))
+                };
+                sum = sum + delta[k] * k_e;
             }
             -half * sum
         };
@@ -789,30 +869,46 @@ impl<T: Real> MeanValue3d<T> {
     /// the distances `delta_k` of `f` from the edges (positive inside) and the positions
     /// `start_k` of `f` along them from their first vertex (negated), each from the vertex (or
     /// the end of the edge) nearest to `X`, so that they keep their digits next to it.
+    ///
+    /// Where the foot is within `r` of a vertex, each edge's term in [`Self::closed_form`]
+    /// turns with the foot's direction as `1 / r`, so the two edges at the vertex must see the
+    /// same foot: both positions along an edge come from its nearer end (the other one from it
+    /// plus or minus the length; as `(s_j - l) + l` the near one had an absolute error `eps l`),
+    /// and all of them from one in-plane position `p_i - f` per vertex (`P_i - X` projected
+    /// once: projected edge by edge, each had its own rounding of the height's part, `eps h`).
+    /// Otherwise their sum was off by up to `eps h / r` (by 3 in `f64` on a cube, whose edges'
+    /// lines pass over the vertices of the faces across).
     fn foot<V: Smooth<Scalar = T>>(t: &Triangle<T>, a: &[[V; 3]; 3], d: &[V; 3]) -> Foot<V> {
         let signed = dot(&t.normal, &a[nearest(d)]);
+        let flat: [[V; 2]; 3] =
+            std::array::from_fn(|i| [dot(&t.along[2], &a[i]), dot(&t.across, &a[i])]);
         let mut delta = [V::zero(); 3];
         let mut start = [V::zero(); 3];
+        let mut end = [V::zero(); 3];
         for k in 0..3 {
             let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            let length = V::splat(t.length[k]);
             if d[i].value() <= d[j].value() {
-                delta[k] = dot(&t.outward[k], &a[i]);
-                start[k] = dot(&t.along[k], &a[i]);
+                delta[k] = dot2(&t.flat_outward[k], &flat[i]);
+                start[k] = dot2(&t.flat_along[k], &flat[i]);
+                end[k] = start[k] + length;
             } else {
-                delta[k] = dot(&t.outward[k], &a[j]);
-                start[k] = dot(&t.along[k], &a[j]) - V::splat(t.length[k]);
+                delta[k] = dot2(&t.flat_outward[k], &flat[j]);
+                end[k] = dot2(&t.flat_along[k], &flat[j]);
+                start[k] = end[k] - length;
             }
         }
-        let end = std::array::from_fn(|k| start[k] + V::splat(t.length[k]));
         (signed, delta, start, end)
     }
 
     /// [`Self::foot`] for the gradients: the positions of both ends of each edge from their own
-    /// differences (`P_i - X` and `P_j - X`: next to a vertex, the one from the far end minus
-    /// the edge's length would keep only an absolute accuracy of `eps`), and, given the exact
-    /// query point `x` (in the user's units), the signed height and the distances from the
-    /// edges from it in twice the working precision (see [`twofold`]), so that they keep their
-    /// digits however small they are (the derivatives kept).
+    /// vertices (next to a vertex, the one from the far end minus the edge's length would keep
+    /// only an absolute accuracy of `eps`), and, given the exact query point `x` (in the user's
+    /// units), the signed height, the distances from the edges and the positions along them
+    /// from it in twice the working precision (see [`twofold`]), so that they keep their digits
+    /// however small they are (the derivatives kept). All of them from the exact point, or all
+    /// from the in-plane positions of the vertices: mixed, the two edges at a vertex would see
+    /// feet `eps h` apart (as [`Self::foot`] explains).
     fn exact_foot<V: Smooth<Scalar = T>>(
         &self,
         t: &Triangle<T>,
@@ -821,8 +917,10 @@ impl<T: Real> MeanValue3d<T> {
         d: &[V; 3],
         (signed, delta, _, _): Foot<V>,
     ) -> Foot<V> {
-        let start = std::array::from_fn(|k| dot(&t.along[k], &a[(k + 1) % 3]));
-        let end = std::array::from_fn(|k| dot(&t.along[k], &a[(k + 2) % 3]));
+        let flat: [[V; 2]; 3] =
+            std::array::from_fn(|i| [dot(&t.along[2], &a[i]), dot(&t.across, &a[i])]);
+        let start: [V; 3] = std::array::from_fn(|k| dot2(&t.flat_along[k], &flat[(k + 1) % 3]));
+        let end: [V; 3] = std::array::from_fn(|k| dot2(&t.flat_along[k], &flat[(k + 2) % 3]));
         let Some(x) = x else {
             return (signed, delta, start, end);
         };
@@ -840,6 +938,12 @@ impl<T: Real> MeanValue3d<T> {
             let (i, j) = ((k + 1) % 3, (k + 2) % 3);
             let end = if d[i].value() <= d[j].value() { i } else { j };
             delta[k].with_value(height(&t.exact_outward[k], t.outward_length[k], end))
+        });
+        let start = std::array::from_fn(|k| {
+            start[k].with_value(height(&t.exact_edge[k], t.length[k], (k + 1) % 3))
+        });
+        let end = std::array::from_fn(|k| {
+            end[k].with_value(height(&t.exact_edge[k], t.length[k], (k + 2) % 3))
         });
         (signed, delta, start, end)
     }
@@ -910,6 +1014,12 @@ impl<T: Real, V: Smooth<Scalar = T>, F: Fn(usize) -> [V; 3]> pulp::WithSimd for 
 #[inline(always)]
 fn dot<V: Num>(c: &Point<V::Scalar, 3>, a: &[V; 3]) -> V {
     a[0].scale(c[0]) + a[1].scale(c[1]) + a[2].scale(c[2])
+}
+
+/// `c . a` in a triangle's plane.
+#[inline(always)]
+fn dot2<V: Num>(c: &[V::Scalar; 2], a: &[V; 2]) -> V {
+    a[0].scale(c[0]) + a[1].scale(c[1])
 }
 
 /// `|a|^2`.

@@ -847,14 +847,20 @@ fn mean_value_3d_errors(
 /// textbook angles, which cancel far from a triangle but keep 32 digits), relative to
 /// max(1, |lambda|), and batch rows against single points: random points (every rule of the
 /// quadrature and the closed form), next to faces and edges (1e-3 to 1e-14), next to vertices
-/// (1e-2 to 1e-12, and to 1e-300 at the dented cube's vertex at the origin), and 1e2 to 1e8
+/// (1e-2 to 1e-12, and to 1e-300 at the dented cube's vertex at the origin), 1e2 to 1e8
 /// sizes away (beyond 2^20 the differences are rescaled; beyond 1e8 the reference itself
-/// cancels).
+/// cancels), and where a triangle's plane is near-degenerate for the closed form: over its
+/// vertices (the foot within 1e-6 to 1e-14 of one, at heights 0.3 to 2) and next to the
+/// lines of its edges beyond their ends (1e-6 to 1e-14 from them; on a cube the two are the
+/// same points), also on the dented cube rotated, whose triangles' frames are not exact.
 #[test]
 fn mean_value_3d_values_match_the_reference_everywhere() {
     let mut rng = Rng(47);
-    let mut worst = [0.0f64; 4];
-    for (v, f) in meshes() {
+    let mut worst = [0.0f64; 5];
+    let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1);
+    let (cube, cube_faces) = dented_cube();
+    let rotated = (cube.iter().map(|p| rotation * p).collect(), cube_faces);
+    for (v, f) in meshes().into_iter().chain([rotated]) {
         let c = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
         let n = v.len();
         let mut points: Vec<(usize, Point<f64, 3>)> = Vec::new();
@@ -895,6 +901,30 @@ fn mean_value_3d_values_match_the_reference_everywhere() {
                 points.push((3, v[0] + u * r));
             }
         }
+        for t in f.iter().take(12) {
+            let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
+            let u = (v[t[1]] - v[t[0]]).normalize();
+            let w = normal.cross(&u);
+            for k in 0..3 {
+                let (p, q) = (v[t[k]], v[t[(k + 1) % 3]]);
+                for r in [1e-6, 1e-10, 1e-14] {
+                    let turn = rng.uniform(0.0, std::f64::consts::TAU);
+                    // (With a part in a generic direction: on a cube the point is otherwise
+                    // in the plane of a neighbour, where the reference's determinant is zero.)
+                    let in_plane =
+                        u * turn.cos() + w * turn.sin() + Point::from([0.31, 0.47, 0.83]) * 0.3;
+                    for height in [0.3, -2.0] {
+                        points.push((4, p + normal * height + in_plane * r));
+                    }
+                    // (Off the plane of the neighbour too, which on a cube holds the normal:
+                    // there the reference's determinant is zero.)
+                    let off = normal + normal.cross(&(q - p)).normalize() * 0.37;
+                    for side in [1.0, -1.0] {
+                        points.push((4, q + (q - p) * 0.5 + off * (side * r)));
+                    }
+                }
+            }
+        }
         let xs: Vec<Point<f64, 3>> = points.iter().map(|(_, x)| *x).collect();
         let mut batch = vec![0.0; xs.len() * n];
         c.evaluate_rows(&xs, &mut Workspace::new(), &mut batch)
@@ -904,18 +934,56 @@ fn mean_value_3d_values_match_the_reference_everywhere() {
             let l = c.coordinates(x).unwrap();
             assert_eq!(row, &l[..], "a batch row differs from one point at {x:?}");
             let error = gradient_error(&l, &reference);
-            // (Measured: 2.0e-14 at the random points; 1.5e-15 to 1.9e-15 next to the mesh and
-            // up to 1e6 sizes away, 2.6e-13 at 1e8, where the coordinates are about 1e7.)
-            let bound = [3e-14, 3e-15, 3e-15, 4e-13][*class];
+            // (Measured: 2.3e-14 at the random points; 1.7e-15 to 2.0e-15 next to the mesh and
+            // up to 1e6 sizes away, 2.6e-13 at 1e8, where the coordinates are about 1e7;
+            // 6.0e-15 over vertices and beyond the ends of edges, where the feet taken edge by
+            // edge were off by up to 3.)
+            let bound = [3e-14, 3e-15, 3e-15, 4e-13, 1.5e-14][*class];
             assert!(error < bound, "{error:e} at {x:?}:\n{l:?}\n{reference:?}");
             worst[*class] = worst[*class].max(error);
         }
     }
     eprintln!(
         "MeanValue3d values: random {:.1e}, next to faces and edges {:.1e}, next to vertices \
-         {:.1e}, far away {:.1e}",
-        worst[0], worst[1], worst[2], worst[3]
+         {:.1e}, far away {:.1e}, over vertices and beyond edges {:.1e}",
+        worst[0], worst[1], worst[2], worst[3], worst[4]
     );
+}
+
+/// `MeanValue3d`'s values next to the line of an edge beyond its end, from 1e-20 down to
+/// 1e-300 from it, on the (rotated) dented cube: defined, and within rounding of the values on
+/// the line (the coordinates are smooth there). The closed form's partial fractions divided
+/// by `a b` (`a`, `b` the distances of the foot and of the point from the line), which
+/// underflowed below 1e-154: the coordinates were `Undefined` there.
+#[test]
+fn mean_value_3d_is_defined_arbitrarily_close_to_the_lines_of_edges() {
+    let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1);
+    let (cube, f) = dented_cube();
+    let mut worst = 0.0f64;
+    for v in [cube.clone(), cube.iter().map(|p| rotation * p).collect()] {
+        let c = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
+        for t in &f {
+            let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
+            for k in 0..3 {
+                let (p, q) = (v[t[k]], v[t[(k + 1) % 3]]);
+                let on_line = q + (q - p) * 0.5;
+                let l0 = c.coordinates(&on_line).unwrap();
+                // (At 1e-10 the coordinates differ by about that much.)
+                for h in [1e-20, 1e-50, 1e-100, 1e-154, 1e-200, 1e-300] {
+                    for x in [on_line + normal * h, on_line - normal * h] {
+                        let l = c
+                            .coordinates(&x)
+                            .unwrap_or_else(|e| panic!("{e} at {h:e} from the line, {x:?}"));
+                        let scale = l0.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                        worst = worst.max(max_diff(&l, &l0) / scale);
+                    }
+                }
+            }
+        }
+    }
+    // (Measured: 7.8e-16.)
+    assert!(worst < 1e-14, "{worst:e}");
+    eprintln!("MeanValue3d next to the lines of edges: {worst:.1e} from the values on them");
 }
 
 #[test]
@@ -1348,6 +1416,69 @@ fn floater_hormann_kos_gradient_batches_equal_single_points_bit_for_bit() {
             batches_equal_single_points(&c, &points);
         }
     }
+}
+
+/// `MeanValue3d` in f32 against f64 at the same points, relative to max(1, |lambda|): 20 000
+/// random points around the octahedron (one of them the worst of 200 000 before the feet of
+/// the closed form were taken consistently, 870 units in the last place of f32 off) and
+/// next to the lines of the dented cube's edges beyond their ends (off by 0.34 there).
+#[test]
+fn mean_value_3d_in_f32_is_as_accurate_as_f32_allows() {
+    let mut rng = Rng(32);
+    let (cube, cube_faces) = dented_cube();
+    let mut worst = 0.0f64;
+    // The octahedron, its triangles oriented alike (not as `octahedron()`).
+    let octahedron: Vec<Point<f64, 3>> = [1.0, -1.0]
+        .iter()
+        .flat_map(|&s| (0..3).map(move |k| Point::from_fn(|c, _| if c == k { s } else { 0.0 })))
+        .collect();
+    let octants: Vec<[usize; 3]> = (0..8usize)
+        .map(|m| {
+            let signs = [m >> 2 & 1, m >> 1 & 1, m & 1];
+            let mut t: [usize; 3] = std::array::from_fn(|a| a + 3 * signs[a]);
+            if (signs[0] + signs[1] + signs[2]) % 2 == 1 {
+                t.swap(0, 1);
+            }
+            t
+        })
+        .collect();
+    for (v, f, random) in [(octahedron, octants, true), (cube, cube_faces, false)] {
+        let c64 = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
+        let c32 = gbc::MeanValue3d::new(to_f32(&v), f.clone()).unwrap();
+        let mut points: Vec<Point<f32, 3>> = Vec::new();
+        if random {
+            points.push(Point::from([-0.762, 0.238, 0.762]));
+            points.extend((0..20_000).map(|_| rng.point::<3>(1.5).map(|c| c as f32)));
+        } else {
+            for t in &f {
+                let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
+                for k in 0..3 {
+                    let (p, q) = (v[t[k]], v[t[(k + 1) % 3]]);
+                    for h in [1e-3, 1e-6, 1e-10, -1e-3, -1e-6, -1e-10] {
+                        points.push((q + (q - p) * 0.5 + normal * h).map(|c| c as f32));
+                    }
+                }
+            }
+        }
+        for x in points {
+            let l32 = c32.coordinates(&x).unwrap();
+            let l64 = c64.coordinates(&x.map(f64::from)).unwrap();
+            let scale = l64.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            let error = l32
+                .iter()
+                .zip(&l64)
+                .fold(0.0f64, |m, (a, b)| m.max((f64::from(*a) - b).abs()))
+                / scale;
+            assert!(error < 64.0 * f64::from(f32::EPSILON), "{error:e} at {x:?}");
+            worst = worst.max(error);
+        }
+    }
+    // (Measured: 23 units in the last place; before, 1.2e-4 in a coordinate of 0.145 at the
+    // first point, about 1000.)
+    eprintln!(
+        "MeanValue3d in f32 against f64: {:.0} units in the last place",
+        worst / f64::from(f32::EPSILON)
+    );
 }
 
 #[test]
