@@ -971,6 +971,27 @@ impl<T: Real> MeanValue3d<T> {
         }
     }
 
+    /// The weights at `x` into `out` ([`Self::compute`] in one dispatch, for the values), with
+    /// the differences and distances left in `diffs` and `dist`.
+    fn weigh(
+        &self,
+        x: &Point<T, 3>,
+        diffs: &mut [[T; 3]],
+        dist: &mut [T],
+        out: &mut [T],
+    ) -> Outcome<T, T> {
+        let vertices = self.shape.vertices();
+        self.arch.dispatch(Weigh {
+            coords: self,
+            diff: |k: usize| std::array::from_fn(|c| vertices[k][c] - x[c]),
+            gradients: false,
+            exact: None,
+            diffs,
+            dist,
+            out,
+        })
+    }
+
     /// Splits the workspace into the differences (`[x, y, z]` per vertex) and the distances.
     fn scratch<'a>(&self, workspace: &'a mut Workspace<T, 3>) -> (&'a mut [[T; 3]], &'a mut [T]) {
         let n = self.vertex_count();
@@ -1077,16 +1098,7 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         let n = self.vertex_count();
         check_query(x, out, n)?;
         let (diffs, dist) = self.scratch(workspace);
-        let vertices = self.shape.vertices();
-        match self.arch.dispatch(Weigh {
-            coords: self,
-            diff: |k: usize| std::array::from_fn(|c| vertices[k][c] - x[c]),
-            gradients: false,
-            exact: None,
-            diffs,
-            dist,
-            out,
-        }) {
+        match self.weigh(x, diffs, dist, out) {
             Outcome::Boundary(_) => Ok(()),
             Outcome::Weights { sum, ratio } => {
                 let total = self.total(out, diffs, sum, ratio);
@@ -1128,16 +1140,7 @@ impl<T: Real> BarycentricCoordinates<T, 3> for MeanValue3d<T> {
         let n = self.vertex_count();
         check_query(x, out, n)?;
         let (diffs, dist) = self.scratch(workspace);
-        let vertices = self.shape.vertices();
-        match self.arch.dispatch(Weigh {
-            coords: self,
-            diff: |k: usize| std::array::from_fn(|c| vertices[k][c] - x[c]),
-            gradients: false,
-            exact: None,
-            diffs,
-            dist,
-            out,
-        }) {
+        match self.weigh(x, diffs, dist, out) {
             Outcome::Boundary(location) => Err(location
                 .boundary_error(|v| self.facet_of_vertex(v))
                 .unwrap_or(EvalError::Undefined)),

@@ -934,9 +934,9 @@ fn mean_value_3d_values_match_the_reference_everywhere() {
             let l = c.coordinates(x).unwrap();
             assert_eq!(row, &l[..], "a batch row differs from one point at {x:?}");
             let error = gradient_error(&l, &reference);
-            // (Measured: 2.3e-14 at the random points; 1.7e-15 to 2.0e-15 next to the mesh and
+            // (Measured: 2.2e-14 at the random points; 1.7e-15 to 2.0e-15 next to the mesh and
             // up to 1e6 sizes away, 2.6e-13 at 1e8, where the coordinates are about 1e7;
-            // 6.0e-15 over vertices and beyond the ends of edges, where the feet taken edge by
+            // 7.3e-15 over vertices and beyond the ends of edges, where the feet taken edge by
             // edge were off by up to 3.)
             let bound = [3e-14, 3e-15, 3e-15, 4e-13, 1.5e-14][*class];
             assert!(error < bound, "{error:e} at {x:?}:\n{l:?}\n{reference:?}");
@@ -981,9 +981,82 @@ fn mean_value_3d_is_defined_arbitrarily_close_to_the_lines_of_edges() {
             }
         }
     }
-    // (Measured: 7.8e-16.)
-    assert!(worst < 1e-14, "{worst:e}");
+    // (Measured: 1.9e-21.)
+    assert!(worst < 1e-15, "{worst:e}");
     eprintln!("MeanValue3d next to the lines of edges: {worst:.1e} from the values on them");
+}
+
+/// `MeanValue3d`'s gradients where the closed form's per-edge terms turn fastest with the foot
+/// (see `mean_value_3d_values_match_the_reference_everywhere`): over vertices (at heights 0.3
+/// and -2 over a triangle's plane, the foot 1e-6 to 1e-14 from the vertex) and next to the
+/// lines of edges half an edge beyond their ends (1e-6 to 1e-14 from them), on the icosphere
+/// and the dented cube, rotated and not, against the double-double reference. (Before the feet
+/// were taken consistently and the smooth form of `I_0` used for feet just outside, the
+/// identities failed there by up to 2.6.)
+#[test]
+fn mean_value_3d_gradients_over_vertices_and_beyond_edges() {
+    let mut rng = Rng(48);
+    let mut worst = Worst::default();
+    let (mut count, mut compared) = (0, 0);
+    let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1);
+    let (cube, cube_faces) = dented_cube();
+    let rotated = (cube.iter().map(|p| rotation * p).collect(), cube_faces);
+    for (v, f) in meshes().into_iter().chain([rotated]) {
+        let c = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
+        for t in f.iter().take(12) {
+            let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
+            let u = (v[t[1]] - v[t[0]]).normalize();
+            let w = normal.cross(&u);
+            for k in 0..3 {
+                let (p, q) = (v[t[k]], v[t[(k + 1) % 3]]);
+                let off = normal + normal.cross(&(q - p)).normalize() * 0.37;
+                for r in [1e-6, 1e-10, 1e-14] {
+                    let turn = rng.uniform(0.0, std::f64::consts::TAU);
+                    let in_plane =
+                        u * turn.cos() + w * turn.sin() + Point::from([0.31, 0.47, 0.83]) * 0.3;
+                    let mut points: Vec<Point<f64, 3>> = [0.3, -2.0]
+                        .iter()
+                        .map(|height| p + normal * *height + in_plane * r)
+                        .collect();
+                    for side in [1.0, -1.0] {
+                        points.push(q + (q - p) * 0.5 + off * (side * r));
+                    }
+                    for x in points {
+                        // (The reference's gradients lose 1 / h^2 of their 32 digits within h
+                        // of any triangle's plane, which on the cube holds most of these
+                        // points: there the identities only.)
+                        let plane = f.iter().fold(f64::INFINITY, |m, t| {
+                            let n = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
+                            m.min(n.dot(&(x - v[t[0]])).abs())
+                        });
+                        let (l, g) = with_gradients(&c, &x).unwrap();
+                        assert_eq!(l, c.coordinates(&x).unwrap(), "values at {x:?}");
+                        if plane >= 1e-6 {
+                            let (_, reference) = mvc3d_reference(&v, &f, &x);
+                            let error = gradient_error(&g, &reference);
+                            assert!(error <= 1e-12, "gradients at {x:?}: {error:e}");
+                            worst.reference = worst.reference.max(error);
+                            compared += 1;
+                        }
+                        let (sum, lin) = identity_residuals(&v, &g);
+                        assert!(
+                            sum.max(lin) <= 1e-13,
+                            "identities at {x:?}: {sum:e} {lin:e}"
+                        );
+                        worst.identities = worst.identities.max(sum).max(lin);
+                        count += 1;
+                    }
+                }
+            }
+        }
+    }
+    // (Measured: gradients 1.2e-14 at the 285 points 1e-6 or more from every plane,
+    // identities 9.5e-15; at 2a5f439 the gradients were 1.8e-7 off at the first point.)
+    eprintln!(
+        "MeanValue3d over vertices and beyond edges: gradients {:.1e} ({compared} of {count} \
+         points), identities {:.1e}",
+        worst.reference, worst.identities
+    );
 }
 
 #[test]
