@@ -140,8 +140,8 @@ def scale_of(G: np.ndarray) -> float:
 def slack(label: str) -> float:
     """How many times the family's rounding bound a construction's gradients may miss by:
     MeanValue3d's come from quadrature rules and closed forms whose rounding adds up over the
-    triangles (the crate's tests measure identities to 1.4e-13 in float64, about 600 eps; the
-    README's Gradients section)."""
+    triangles (the crate's tests measured the identities to 1.4e-13 in float64, about 600 eps,
+    before 2026-12-25, and to 1e-14 since; the README's Gradients section)."""
     return 1024.0 if label == "mean value 3d" else 1.0
 
 

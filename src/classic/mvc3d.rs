@@ -804,12 +804,14 @@ impl<T: Real> MeanValue3d<T> {
         }
         let two = V::splat(cast::<T>(2.0));
         let half = V::splat(cast::<T>(0.5));
-        // J_e = angle subtended / distance to the line, finite when that distance vanishes.
+        // J_e = angle subtended / distance to the line, finite when that distance vanishes
+        // (from `atan(u) / u` only up to u = 1: beyond, `den` can be a cancelled difference
+        // and the derivatives of `u` and `1 / den` cancel as `1 / den^2`).
         let j: [V; 3] = std::array::from_fn(|k| {
             let dist = hypot(delta[k], h);
             let (len, s1) = (V::splat(t.length[k]), start[k]);
             let den = dist * dist + s1 * end[k];
-            if den.value() > zero {
+            if den.value() > zero && den.value() >= dist.value() * t.length[k] {
                 (dist * len / den).atan_ratio() * len / den
             } else {
                 (dist * len).atan2(den) / dist

@@ -987,12 +987,13 @@ fn mean_value_3d_is_defined_arbitrarily_close_to_the_lines_of_edges() {
 }
 
 /// `MeanValue3d`'s gradients where the closed form's per-edge terms turn fastest with the foot
-/// (see `mean_value_3d_values_match_the_reference_everywhere`): over vertices (at heights 0.3
-/// and -2 over a triangle's plane, the foot 1e-6 to 1e-14 from the vertex) and next to the
-/// lines of edges half an edge beyond their ends (1e-6 to 1e-14 from them), on the icosphere
-/// and the dented cube, rotated and not, against the double-double reference. (Before the feet
-/// were taken consistently and the smooth form of `I_0` used for feet just outside, the
-/// identities failed there by up to 2.6.)
+/// (see `mean_value_3d_values_match_the_reference_everywhere`): over vertices (at heights 0.3,
+/// 1 and -2 over a triangle's plane, the foot 1e-6 to 1e-14 from the vertex) and next to the
+/// lines of edges 1e-3 and half an edge beyond their ends (1e-6 to 1e-14 from them), on the
+/// icosphere and the dented cube, rotated and not, against the double-double reference. (Before
+/// the feet were taken consistently and the smooth form of `I_0` used for feet just outside,
+/// the identities failed there by up to 2.6; next to the cube's vertices, before `J_e` kept
+/// `atan(u) / u` to `u <= 1`, by up to 1.4.)
 #[test]
 fn mean_value_3d_gradients_over_vertices_and_beyond_edges() {
     let mut rng = Rng(48);
@@ -1014,12 +1015,16 @@ fn mean_value_3d_gradients_over_vertices_and_beyond_edges() {
                     let turn = rng.uniform(0.0, std::f64::consts::TAU);
                     let in_plane =
                         u * turn.cos() + w * turn.sin() + Point::from([0.31, 0.47, 0.83]) * 0.3;
-                    let mut points: Vec<Point<f64, 3>> = [0.3, -2.0]
+                    // (At height 1 over the cube's vertices, and 1e-3 beyond its edges' ends,
+                    // next to another vertex.)
+                    let mut points: Vec<Point<f64, 3>> = [0.3, 1.0, -2.0]
                         .iter()
                         .map(|height| p + normal * *height + in_plane * r)
                         .collect();
-                    for side in [1.0, -1.0] {
-                        points.push(q + (q - p) * 0.5 + off * (side * r));
+                    for beyond in [1e-3, 0.5] {
+                        for side in [1.0, -1.0] {
+                            points.push(q + (q - p) * beyond + off * (side * r));
+                        }
                     }
                     for x in points {
                         // (The reference's gradients lose 1 / h^2 of their 32 digits within h
@@ -1068,7 +1073,8 @@ fn mean_value_3d_gradients_match_the_reference_away_from_the_mesh() {
         for _ in 0..60 {
             let x = rng.point::<3>(1.8);
             let (_, reference) = mvc3d_reference(&v, &f, &x);
-            // (Measured: the linear identity to 1.4e-13 at a point 0.1 from the sphere.)
+            // (Measured: gradients 1.6e-14, identities 8.0e-15; the linear identity was 1.4e-13
+            // at a point 0.1 from the sphere before `J_e` kept `atan(u) / u` to `u <= 1`.)
             worst.check_with(&c, &v, &x, &reference, 1e-12, 3e-13);
         }
     }
@@ -1113,9 +1119,10 @@ fn mean_value_3d_gradients_next_to_faces_edges_and_vertices() {
                 .collect()
         },
     );
-    // Next to faces and edges as accurate as anywhere (measured: 1.8e-15 next to edges), next
-    // to vertices to 1e-13 (measured 9.7e-14; identities 1.1e-14), also within 1e-62 of a
-    // vertex, where the gradient is the one at 1e-62 along the same ray.
+    // Next to faces and edges as accurate as anywhere (measured: 2.0e-15 next to edges), next
+    // to vertices too (measured 2.1e-15, identities 1.9e-15; 9.7e-14 and 1.1e-14 before `J_e`
+    // kept `atan(u) / u` to `u <= 1`), also within 1e-62 of a vertex, where the gradient is
+    // the one at 1e-62 along the same ray.
     for &(h, g, id, _) in &faces {
         assert!(g <= 1e-12 && id <= 1e-13, "faces at {h:e}: {g:e} {id:e}");
     }
@@ -1123,7 +1130,7 @@ fn mean_value_3d_gradients_next_to_faces_edges_and_vertices() {
         assert!(g <= 1e-14 && id <= 1e-14, "edges at {h:e}: {g:e} {id:e}");
     }
     for &(h, g, id, _) in &vertices {
-        assert!(g <= 3e-13 && id <= 3e-14, "vertices at {h:e}: {g:e} {id:e}");
+        assert!(g <= 1e-14 && id <= 1e-14, "vertices at {h:e}: {g:e} {id:e}");
     }
     for (name, rows) in [
         ("faces", &faces),
