@@ -1561,6 +1561,50 @@ fn mean_value_3d_in_f32_is_as_accurate_as_f32_allows() {
     );
 }
 
+/// `MeanValue3d`'s gradients in f32 against f64 at the same points, relative to max(1,
+/// |gradient|), where the closed form's terms turn fastest with the foot: 1e-2 to 1e-4 from
+/// the lines of the dented cube's edges beyond their ends and over its vertices, the cube
+/// rotated and not.
+#[test]
+fn mean_value_3d_gradients_in_f32_next_to_edges_lines_and_over_vertices() {
+    let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1);
+    let (cube, f) = dented_cube();
+    let mut worst = 0.0f64;
+    for v in [cube.clone(), cube.iter().map(|p| rotation * p).collect()] {
+        let c64 = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
+        let c32 = gbc::MeanValue3d::new(to_f32(&v), f.clone()).unwrap();
+        for t in &f {
+            let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
+            for k in 0..3 {
+                let (p, q) = (v[t[k]], v[t[(k + 1) % 3]]);
+                for h in [1e-2, 1e-3, 1e-4] {
+                    for x in [
+                        q + (q - p) * 0.5 + normal * h,
+                        q + (q - p) * 0.01 + normal * h,
+                        p + normal * 0.3 + (q - p) * h,
+                    ] {
+                        let x32 = x.map(|c| c as f32);
+                        let (_, g32) = with_gradients(&c32, &x32).unwrap();
+                        let (_, g) = with_gradients(&c64, &x32.map(f64::from)).unwrap();
+                        let g32: Vec<f64> = g32.iter().map(|&v| f64::from(v)).collect();
+                        let error = gradient_error(&g32, &g);
+                        assert!(
+                            error < 256.0 * f64::from(f32::EPSILON),
+                            "{error:e} at {x32:?}"
+                        );
+                        worst = worst.max(error);
+                    }
+                }
+            }
+        }
+    }
+    // (Measured: 40 units in the last place of f32.)
+    eprintln!(
+        "MeanValue3d gradients in f32 next to edges' lines and over vertices: {:.0} ulps",
+        worst / f64::from(f32::EPSILON)
+    );
+}
+
 #[test]
 fn classic_gradients_in_f32() {
     let mut rng = Rng(14);
