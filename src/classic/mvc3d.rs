@@ -380,6 +380,21 @@ fn atan_deficit<V: Smooth>(z: V) -> V {
     }
 }
 
+/// `∫_{s_1}^{s_2} ds / (c^2 + s^2)`, the angle the edge subtends from a point at distance `c`
+/// from its line, over `c`: `atan2(c l, den) / c` with `den = c^2 + s_1 s_2` (`l` the edge's
+/// length), from `atan(u) / u` (`u = c l / den`) up to `u = 1`, so that it stays finite and
+/// smooth as `c` vanishes; beyond, `den` can be a cancelled difference and the derivatives of
+/// `u` and `1 / den` would cancel as `1 / den^2`.
+#[inline(always)]
+fn angle_over<V: Smooth>(c: V, l: V::Scalar, den: V) -> V {
+    let len = V::splat(l);
+    if den.value() > V::Scalar::zero() && den.value() >= c.value() * l {
+        (c * len / den).atan_ratio() * len / den
+    } else {
+        (c * len).atan2(den) / c
+    }
+}
+
 /// `K = ∫_{s_1}^{s_2} ds / ((a^2 + s^2) (b^2 + s^2))` where the foot is beyond an end of the
 /// edge (`s_1 s_2 > 0`) and near its line (`b <= |s|/8` on the whole edge): the series in
 /// `t = 1/s`, `K = ∫ t^2 dt / ((1 + a^2 t^2) (1 + b^2 t^2)) = sum_n (-1)^n h_n(a^2, b^2)
@@ -804,18 +819,11 @@ impl<T: Real> MeanValue3d<T> {
         }
         let two = V::splat(cast::<T>(2.0));
         let half = V::splat(cast::<T>(0.5));
-        // J_e = angle subtended / distance to the line, finite when that distance vanishes
-        // (from `atan(u) / u` only up to u = 1: beyond, `den` can be a cancelled difference
-        // and the derivatives of `u` and `1 / den` cancel as `1 / den^2`).
+        // J_e = angle subtended / distance to the line, finite when that distance vanishes.
         let j: [V; 3] = std::array::from_fn(|k| {
             let dist = hypot(delta[k], h);
-            let (len, s1) = (V::splat(t.length[k]), start[k]);
-            let den = dist * dist + s1 * end[k];
-            if den.value() > zero && den.value() >= dist.value() * t.length[k] {
-                (dist * len / den).atan_ratio() * len / den
-            } else {
-                (dist * len).atan2(den) / dist
-            }
+            let den = dist * dist + start[k] * end[k];
+            angle_over(dist, t.length[k], den)
         });
         // The first form's terms are smooth in the foot, the second's turn with its direction
         // next to a vertex (their derivatives cancel there as `1 / r`); the first cancels only
@@ -833,18 +841,14 @@ impl<T: Real> MeanValue3d<T> {
                 let k_e = if beyond && b.value() <= near * cast::<T>(0.125) {
                     beyond_the_end(a * a, b * b, s1, s2, len)
                 } else {
-                    // (K_e is even in a and smooth at a = 0 beyond the ends: with `angle / a`
-                    // from `atan(u) / u` there, so that delta_e = 0 keeps its derivative; not
-                    // beyond u = 1, where the derivatives of `u` and `1 / den` cancel.)
+                    // (K_e is even in a and smooth at a = 0 beyond the ends, where `angle / a`
+                    // comes from `atan(u) / u`: so delta_e = 0 keeps its derivative.)
                     let den = a * a + s1 * s2;
-                    let angle_over_a = if den.value() >= a.value() * t.length[k] {
-                        (a * len / den).atan_ratio() * len / den
-                    } else if a.value() > zero {
-                        (a * len).atan2(den) / a
-                    } else {
+                    if a.value() == zero && den.value() <= zero {
                         // (On the edge's segment: the first form's case, not this one.)
                         continue;
-                    };
+                    }
+                    let angle_over_a = angle_over(a, t.length[k], den);
                     let ab = a * b;
                     let z = |s: V| s * h * h / ((a + b) * (ab + s * s));
                     let (q1, q2) = (ab + s1 * s1, ab + s2 * s2);
@@ -882,8 +886,7 @@ impl<T: Real> MeanValue3d<T> {
     /// lines pass over the vertices of the faces across).
     fn foot<V: Smooth<Scalar = T>>(t: &Triangle<T>, a: &[[V; 3]; 3], d: &[V; 3]) -> Foot<V> {
         let signed = dot(&t.normal, &a[nearest(d)]);
-        let flat: [[V; 2]; 3] =
-            std::array::from_fn(|i| [dot(&t.along[2], &a[i]), dot(&t.across, &a[i])]);
+        let flat = in_plane(t, a);
         let mut delta = [V::zero(); 3];
         let mut start = [V::zero(); 3];
         let mut end = [V::zero(); 3];
@@ -919,8 +922,7 @@ impl<T: Real> MeanValue3d<T> {
         d: &[V; 3],
         (signed, delta, _, _): Foot<V>,
     ) -> Foot<V> {
-        let flat: [[V; 2]; 3] =
-            std::array::from_fn(|i| [dot(&t.along[2], &a[i]), dot(&t.across, &a[i])]);
+        let flat = in_plane(t, a);
         let start: [V; 3] = std::array::from_fn(|k| dot2(&t.flat_along[k], &flat[(k + 1) % 3]));
         let end: [V; 3] = std::array::from_fn(|k| dot2(&t.flat_along[k], &flat[(k + 2) % 3]));
         let Some(x) = x else {
@@ -1037,6 +1039,13 @@ impl<T: Real, V: Smooth<Scalar = T>, F: Fn(usize) -> [V; 3]> pulp::WithSimd for 
 #[inline(always)]
 fn dot<V: Num>(c: &Point<V::Scalar, 3>, a: &[V; 3]) -> V {
     a[0].scale(c[0]) + a[1].scale(c[1]) + a[2].scale(c[2])
+}
+
+/// `P_i - X` in the plane of the triangle (in its frame, `along[2]` and `across`), for each of
+/// its vertices: the foot's position from each, taken once ([`MeanValue3d::foot`]).
+#[inline(always)]
+fn in_plane<T: Real, V: Smooth<Scalar = T>>(t: &Triangle<T>, a: &[[V; 3]; 3]) -> [[V; 2]; 3] {
+    std::array::from_fn(|i| [dot(&t.along[2], &a[i]), dot(&t.across, &a[i])])
 }
 
 /// `c . a` in a triangle's plane.
