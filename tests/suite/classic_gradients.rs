@@ -795,6 +795,13 @@ fn mvc3d_reference(
 /// A triangle mesh: vertices and triangles.
 type Mesh = (Vec<Point<f64, 3>>, Vec<[usize; 3]>);
 
+/// The dented cube turned by a generic rotation, so that no triangle's frame is exact.
+fn rotated_dented_cube() -> Mesh {
+    let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1);
+    let (cube, faces) = dented_cube();
+    (cube.iter().map(|p| rotation * p).collect(), faces)
+}
+
 /// Closed meshes: an icosphere, and a dented cube shifted so that vertex 0 is at the origin.
 fn meshes() -> Vec<Mesh> {
     let (v, f) = gbc::shapes::icosphere::<f64>(1);
@@ -857,10 +864,7 @@ fn mean_value_3d_errors(
 fn mean_value_3d_values_match_the_reference_everywhere() {
     let mut rng = Rng(47);
     let mut worst = [0.0f64; 5];
-    let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1);
-    let (cube, cube_faces) = dented_cube();
-    let rotated = (cube.iter().map(|p| rotation * p).collect(), cube_faces);
-    for (v, f) in meshes().into_iter().chain([rotated]) {
+    for (v, f) in meshes().into_iter().chain([rotated_dented_cube()]) {
         let c = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
         let n = v.len();
         let mut points: Vec<(usize, Point<f64, 3>)> = Vec::new();
@@ -957,10 +961,9 @@ fn mean_value_3d_values_match_the_reference_everywhere() {
 /// underflowed below 1e-154: the coordinates were `Undefined` there.
 #[test]
 fn mean_value_3d_is_defined_arbitrarily_close_to_the_lines_of_edges() {
-    let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1);
     let (cube, f) = dented_cube();
     let mut worst = 0.0f64;
-    for v in [cube.clone(), cube.iter().map(|p| rotation * p).collect()] {
+    for v in [cube, rotated_dented_cube().0] {
         let c = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
         for t in &f {
             let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
@@ -999,10 +1002,7 @@ fn mean_value_3d_gradients_over_vertices_and_beyond_edges() {
     let mut rng = Rng(48);
     let mut worst = Worst::default();
     let (mut count, mut compared) = (0, 0);
-    let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1);
-    let (cube, cube_faces) = dented_cube();
-    let rotated = (cube.iter().map(|p| rotation * p).collect(), cube_faces);
-    for (v, f) in meshes().into_iter().chain([rotated]) {
+    for (v, f) in meshes().into_iter().chain([rotated_dented_cube()]) {
         let c = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
         for t in f.iter().take(12) {
             let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
@@ -1541,14 +1541,14 @@ fn mean_value_3d_in_f32_is_as_accurate_as_f32_allows() {
             }
         }
         for x in points {
-            let l32 = c32.coordinates(&x).unwrap();
-            let l64 = c64.coordinates(&x.map(f64::from)).unwrap();
-            let scale = l64.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-            let error = l32
+            let l32: Vec<f64> = c32
+                .coordinates(&x)
+                .unwrap()
                 .iter()
-                .zip(&l64)
-                .fold(0.0f64, |m, (a, b)| m.max((f64::from(*a) - b).abs()))
-                / scale;
+                .map(|&c| c.into())
+                .collect();
+            let l64 = c64.coordinates(&x.map(f64::from)).unwrap();
+            let error = gradient_error(&l32, &l64);
             assert!(error < 64.0 * f64::from(f32::EPSILON), "{error:e} at {x:?}");
             worst = worst.max(error);
         }
@@ -1567,10 +1567,9 @@ fn mean_value_3d_in_f32_is_as_accurate_as_f32_allows() {
 /// rotated and not.
 #[test]
 fn mean_value_3d_gradients_in_f32_next_to_edges_lines_and_over_vertices() {
-    let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1);
     let (cube, f) = dented_cube();
     let mut worst = 0.0f64;
-    for v in [cube.clone(), cube.iter().map(|p| rotation * p).collect()] {
+    for v in [cube, rotated_dented_cube().0] {
         let c64 = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
         let c32 = gbc::MeanValue3d::new(to_f32(&v), f.clone()).unwrap();
         for t in &f {
