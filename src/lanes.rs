@@ -172,6 +172,10 @@ impl<T: Real> Num for Lanes<T> {
         self.zip(other, <T as Num>::max)
     }
     #[inline(always)]
+    fn lesser(self, other: Self) -> Self {
+        self.zip(other, |a, b| if a < b { a } else { b })
+    }
+    #[inline(always)]
     fn powi(self, k: i32) -> Self {
         self.map(|x| <T as Num>::powi(x, k))
     }

@@ -92,6 +92,13 @@ pub(crate) trait Num:
     /// `if mask { a } else { b }`, value by value.
     fn select(mask: Self::Mask, a: Self, b: Self) -> Self;
 
+    /// `self` where it is below `other`, else `other` (so `other` where either is NaN): one
+    /// instruction (`minpd`) where [`Num::min`], which lets a number win over a NaN, takes three.
+    #[inline(always)]
+    fn lesser(self, other: Self) -> Self {
+        Self::select(self.lt(other), self, other)
+    }
+
     /// `self * s` for a constant `s` (the same operation as `self * Self::splat(s)`; a dual
     /// number skips the derivative of the constant).
     #[inline(always)]
@@ -267,10 +274,6 @@ impl<T: Real> ProductRange<T> {
     /// The smallest magnitude in the range.
     pub(crate) fn lo(self) -> T {
         T::one() / self.hi
-    }
-    /// The largest magnitude in the range.
-    pub(crate) fn hi(self) -> T {
-        self.hi
     }
 }
 

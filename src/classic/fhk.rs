@@ -6,7 +6,7 @@ use super::{
 };
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
-use crate::kernel::{self, run_blocks, run_gradient_blocks, BlockKernel, BlockRows, RowSink};
+use crate::kernel::{self, run_blocks, run_gradient_blocks, BlockKernel};
 use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
 use crate::located::Location;
 use crate::num::{reciprocals, Num, ProductRange};
@@ -42,7 +42,6 @@ pub struct FloaterHormannKos<T: Real> {
     inv_scale: T,
     /// Per vertex and edge, scaled to unit size.
     geometry: Vec<VertexData<T>>,
-    range: ProductRange<T>,
     /// The centre of the scaled polygon's bounding box, and the box's diagonal.
     centre: (T, T),
     diagonal: T,
@@ -317,89 +316,30 @@ fn numerator<V: Num>([c_prev, c_k, c_next]: [V; 3], [a_prev, a_k]: [V; 2], b_k: 
     c_next * a_prev + c_k * b_k + c_prev * a_k
 }
 
-/// Edge `k`'s doubled area `A2_k` and, when `WITH_C`, vertex `k`'s `c_k` and `B2_k`, from
-/// `D_k = X - P_k` and `D_{k-1}`.
-#[inline(always)]
-fn edge_terms<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
-    g: &VertexData<T>,
-    power: Power<T>,
-    d: (V, V),
-    prev: (V, V),
-) -> (V, V, V) {
-    let area = doubled_area(g, d);
-    if !WITH_C {
-        return (area, V::one(), V::zero());
-    }
-    (area, distance_power(power, d), spread_area(g, prev))
-}
-
-/// Edge `k` of the first pass ([`edge_terms`], with `D_{k-1}` in `prev`, moved on to `D_k`):
-/// its `c_k` and `B2_k` into `f`, whether its area is of unusual size into `unusual`; its area.
+/// Edge `k` of the first pass, from `D_k = X - P_k` (into `d`) and `D_{k-1}` (in `d`
+/// before): its area into `f.a`, `c_k` and `B2_k` into `f.c` and `f.b` when `WITH_C`; the
+/// least `side A2_k - near_k` so far into `least`; its area. (`side A2_k` is `|A2_k|` where
+/// the point is on the polygon's side of the edge's line, negative beyond; the difference
+/// is zero or below exactly where `side A2_k <= near_k`: two numbers' difference rounds to
+/// zero only where they are equal. One subtraction and one `minpd` per edge, instead of a
+/// comparison, which the compiler turned into several instructions on the masks.)
 #[inline(always)]
 fn first_edge<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
     (g, k): (&VertexData<T>, usize),
     power: Power<T>,
-    (xs, ys, hi, side): (V, V, V, V),
-    (prev, unusual): (&mut (V, V), &mut V::Mask),
-    (c, b): (&mut [V], &mut [V]),
-) -> V {
-    let d = (xs - V::splat(g.px), ys - V::splat(g.py));
-    let (area, ck, bk) = edge_terms::<T, V, WITH_C>(g, power, d, *prev);
-    // `|A2_k|` where the point is on the polygon's side of the edge's line, negative beyond.
-    let size = area * side;
-    *unusual = *unusual | size.le(V::splat(g.near)) | size.gt(hi);
-    if WITH_C {
-        (c[k], b[k]) = (ck, bk);
-    }
-    *prev = d;
-    area
-}
-
-/// The first pass for the point `(xs, ys)` (scaled), four edges at a time with one division
-/// for their `1 / A2` ([`reciprocals`]; the last `n % 4` by division); returns the mask of
-/// points with an area of unusual size: `side A2_k <= near_k` (outside the polygon, near an
-/// edge's line, or too small for [`reciprocals`], see [`VertexData::near`]) or above `hi`.
-/// Their `1 / A2` are not reliable, and neither are the weights of a point outside or farther
-/// than `sqrt(far2)` from the last vertex (their numerators cancel): the caller takes
-/// [`robust_weights`] for them.
-#[inline(always)]
-fn first_pass<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
-    geometry: &[VertexData<T>],
-    power: Power<T>,
-    (xs, ys): (V, V),
-    (hi, far2, side): (T, T, T),
+    (xs, ys, side): (V, V, V),
+    (d, least): (&mut (V, V), &mut V),
     f: &mut FirstPass<'_, V>,
-) -> V::Mask {
-    let n = geometry.len();
-    let (a, q) = (&mut f.a[..n], &mut f.q[..n]);
-    let (c, b) = (&mut f.c[..n], &mut f.b[..n]);
-    let last = &geometry[n - 1];
-    let mut prev = (xs - V::splat(last.px), ys - V::splat(last.py));
-    let mut unusual = (prev.0 * prev.0 + prev.1 * prev.1).gt(V::splat(far2));
-    let point = (xs, ys, V::splat(hi), V::splat(side));
-    let whole = n - n % 4;
-    for k in (0..whole).step_by(4) {
-        let mut group = [V::zero(); 4];
-        for (j, area) in group.iter_mut().enumerate() {
-            let state = (&mut prev, &mut unusual);
-            *area = first_edge::<T, V, WITH_C>(
-                (&geometry[k + j], k + j),
-                power,
-                point,
-                state,
-                (&mut *c, &mut *b),
-            );
-        }
-        a[k..k + 4].copy_from_slice(&group);
-        q[k..k + 4].copy_from_slice(&reciprocals(group));
+) -> V {
+    let prev = *d;
+    *d = (xs - V::splat(g.px), ys - V::splat(g.py));
+    let area = doubled_area(g, *d);
+    *least = least.lesser(area * side - V::splat(g.near));
+    if WITH_C {
+        (f.c[k], f.b[k]) = (distance_power(power, *d), spread_area(g, prev));
     }
-    for k in whole..n {
-        let state = (&mut prev, &mut unusual);
-        let area =
-            first_edge::<T, V, WITH_C>((&geometry[k], k), power, point, state, (&mut *c, &mut *b));
-        (a[k], q[k]) = (area, V::one() / area);
-    }
-    unusual
+    f.a[k] = area;
+    area
 }
 
 /// Vertex `k`'s weight (with `p = k - 1` and `nx = k + 1`, cyclically) of [`weights`].
@@ -417,27 +357,102 @@ fn vertex_weight<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
     numerator * f.q[p] * f.q[k]
 }
 
-/// The weights `w_k = N_k / (A2_{k-1} A2_k)` (half of Eq. 3's, whose areas are not doubled)
-/// into `w`, with `N_k = c_{k+1} A2_{k-1} + c_k B2_k + c_{k-1} A2_k` (the corner's doubled area
-/// when `c = 1`), from the first pass; their sum.
+/// The weight of vertex `k` (neither the first nor the last) into `w[k]`; the weight.
+#[inline(always)]
+fn put_weight<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
+    geometry: &[VertexData<T>],
+    f: &FirstPass<'_, V>,
+    k: usize,
+    w: &mut [V],
+) -> V {
+    w[k] = vertex_weight::<T, V, WITH_C>(geometry, f, (k, k - 1, k + 1));
+    w[k]
+}
+
+/// The weights of vertices `k` to `k + 3` (none of them the first or the last) into `w`; their
+/// sum, added in pairs.
+#[inline(always)]
+fn four_weights<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
+    geometry: &[VertexData<T>],
+    f: &FirstPass<'_, V>,
+    k: usize,
+    w: &mut [V],
+) -> V {
+    let group = [
+        vertex_weight::<T, V, WITH_C>(geometry, f, (k, k - 1, k + 1)),
+        vertex_weight::<T, V, WITH_C>(geometry, f, (k + 1, k, k + 2)),
+        vertex_weight::<T, V, WITH_C>(geometry, f, (k + 2, k + 1, k + 3)),
+        vertex_weight::<T, V, WITH_C>(geometry, f, (k + 3, k + 2, k + 4)),
+    ];
+    w[k..k + 4].copy_from_slice(&group);
+    (group[0] + group[1]) + (group[2] + group[3])
+}
+
+/// The first pass and the weights for the point `(xs, ys)` (scaled), in one sweep over the
+/// edges, four at a time with one division for their `1 / A2` ([`reciprocals`]; the last
+/// `n % 4` by division). Vertex `k`'s weight `w_k = N_k / (A2_{k-1} A2_k)` (half of Eq. 3's,
+/// whose areas are not doubled), with `N_k = c_{k+1} A2_{k-1} + c_k B2_k + c_{k-1} A2_k` (the
+/// corner's doubled area when `c = 1`, without `WITH_C`), goes into `w` as soon as the edges
+/// it needs are done (`c_{k+1}` the last: the weights of vertices `k - 1` to `k + 2` after
+/// edges `k` to `k + 3`), vertex 0's last.
+///
+/// Returns the weights' sum (four at a time in pairs) and the mask of points whose weights
+/// are not reliable, for which the caller takes [`robust_weights`]: those farther than
+/// `sqrt(far2)` from the last vertex (their numerators cancel), and those with an area of
+/// unusual size, `side A2_k <= near_k` (outside the polygon, near an edge's line, or too
+/// small for [`reciprocals`], see [`VertexData::near`]). No area of a nearer point is too
+/// large for [`reciprocals`]: the polygon is scaled to within a factor 2 of unit size, so that
+/// its bounding box's diagonal `L` is at most `2 sqrt(2)`, and `|A2_k| <= |e_k| |D_k| <= L (2L
+/// + L) <= 24`, far below the largest
+/// number [`reciprocals`] takes ([`ProductRange`]: `2^28` in `f32`).
 #[inline(always)]
 fn weights<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
     geometry: &[VertexData<T>],
-    f: &FirstPass<'_, V>,
-    w: &mut (impl RowSink<V> + ?Sized),
-) -> V {
+    power: Power<T>,
+    (xs, ys): (V, V),
+    (far2, side): (T, T),
+    f: &mut FirstPass<'_, V>,
+    w: &mut [V],
+) -> (V::Mask, V) {
     let n = geometry.len();
-    let first = vertex_weight::<T, V, WITH_C>(geometry, f, (0, n - 1, 1));
-    w.put(0, first);
-    let mut total = first;
-    for k in 1..n - 1 {
-        let weight = vertex_weight::<T, V, WITH_C>(geometry, f, (k, k - 1, k + 1));
-        w.put(k, weight);
-        total = total + weight;
+    let w = &mut w[..n];
+    let last = &geometry[n - 1];
+    let mut d = (xs - V::splat(last.px), ys - V::splat(last.py));
+    let far = (d.0 * d.0 + d.1 * d.1).gt(V::splat(far2));
+    let mut least = V::splat(tolerance::largest_finite::<T>());
+    let point = (xs, ys, V::splat(side));
+    let mut total = V::zero();
+    let whole = n - n % 4;
+    for k in (0..whole).step_by(4) {
+        let mut group = [V::zero(); 4];
+        for (j, area) in group.iter_mut().enumerate() {
+            let state = (&mut d, &mut least);
+            let edge = (&geometry[k + j], k + j);
+            *area = first_edge::<T, V, WITH_C>(edge, power, point, state, f);
+        }
+        f.q[k..k + 4].copy_from_slice(&reciprocals(group));
+        if k == 0 {
+            // Vertex 0 needs edge n - 1, vertex 3 `c_4`.
+            for v in 1..3 {
+                total = total + put_weight::<T, V, WITH_C>(geometry, f, v, w);
+            }
+        } else {
+            total = total + four_weights::<T, V, WITH_C>(geometry, f, k - 1, w);
+        }
     }
-    let last = vertex_weight::<T, V, WITH_C>(geometry, f, (n - 1, n - 2, 0));
-    w.put(n - 1, last);
-    total + last
+    for (k, g) in geometry.iter().enumerate().skip(whole) {
+        let state = (&mut d, &mut least);
+        let area = first_edge::<T, V, WITH_C>((g, k), power, point, state, f);
+        f.q[k] = V::one() / area;
+    }
+    let done = if whole == 0 { 1 } else { whole - 1 };
+    for v in done..n - 1 {
+        total = total + put_weight::<T, V, WITH_C>(geometry, f, v, w);
+    }
+    w[n - 1] = vertex_weight::<T, V, WITH_C>(geometry, f, (n - 1, n - 2, 0));
+    w[0] = vertex_weight::<T, V, WITH_C>(geometry, f, (0, n - 1, 1));
+    let unusual = far | least.le(V::zero());
+    (unusual, (total + w[n - 1]) + w[0])
 }
 
 impl<T: Real> FloaterHormannKos<T> {
@@ -517,7 +532,6 @@ impl<T: Real> FloaterHormannKos<T> {
             power: Power::alpha(alpha),
             inv_scale,
             geometry,
-            range,
             centre,
             diagonal,
             far2: far * far,
@@ -578,41 +592,36 @@ impl<T: Real> FloaterHormannKos<T> {
         Location::Off
     }
 
-    /// The first pass ([`first_pass`]) for the scaled point `(xs, ys)`: the points with an
-    /// area of unusual size.
+    /// The first pass and the weights ([`weights`]) for the scaled point `(xs, ys)`, into `f`
+    /// and `w`: the points with an area of unusual size (whose weights are not reliable) and
+    /// the weights' sum.
     #[inline(always)]
-    fn first<V: Num<Scalar = T>>(&self, xs: V, ys: V, f: &mut FirstPass<'_, V>) -> V::Mask {
-        let (g, p, limits) = (
-            &self.geometry,
-            self.power,
-            (self.range.hi(), self.far2, self.side),
-        );
-        if self.power == Power::Zero {
-            first_pass::<T, V, false>(g, p, (xs, ys), limits, f)
-        } else {
-            first_pass::<T, V, true>(g, p, (xs, ys), limits, f)
-        }
-    }
-
-    /// The weights ([`weights`]) from the first pass, into `w`; their sum.
-    #[inline(always)]
-    fn weights<V: Num<Scalar = T>>(
+    fn first_and_weights<V: Num<Scalar = T>>(
         &self,
-        f: &FirstPass<'_, V>,
-        w: &mut (impl RowSink<V> + ?Sized),
-    ) -> V {
+        (xs, ys): (V, V),
+        f: &mut FirstPass<'_, V>,
+        w: &mut [V],
+    ) -> (V::Mask, V) {
+        let (g, p, limits) = (&self.geometry, self.power, (self.far2, self.side));
         if self.power == Power::Zero {
-            weights::<T, V, false>(&self.geometry, f, w)
+            weights::<T, V, false>(g, p, (xs, ys), limits, f, w)
         } else {
-            weights::<T, V, true>(&self.geometry, f, w)
+            weights::<T, V, true>(g, p, (xs, ys), limits, f, w)
         }
     }
 
-    /// The first pass for `x`; whether `x` has an area of unusual size.
-    fn first_at<'a>(&self, x: &Point<T, 2>, scratch: &'a mut [T]) -> (FirstPass<'a, T>, bool) {
+    /// The first pass and the weights for `x` (into `out`); whether `x` has an area of unusual
+    /// size, and the weights' sum.
+    fn first_at<'a>(
+        &self,
+        x: &Point<T, 2>,
+        scratch: &'a mut [T],
+        out: &mut [T],
+    ) -> (FirstPass<'a, T>, bool, T) {
         let mut f = FirstPass::split(scratch, self.vertices.len());
-        let unusual = self.first(x[0] * self.inv_scale, x[1] * self.inv_scale, &mut f);
-        (f, unusual)
+        let xs = (x[0] * self.inv_scale, x[1] * self.inv_scale);
+        let (unusual, total) = self.first_and_weights(xs, &mut f, out);
+        (f, unusual, total)
     }
 
     /// [`robust_weights`] at `x`, from the areas of [`locate`].
@@ -636,7 +645,7 @@ impl<T: Real> FloaterHormannKos<T> {
     ) -> Result<Location, EvalError> {
         check_query(x, out, self.vertices.len())?;
         let (offsets, scratch) = self.scratch(workspace);
-        let (f, unusual) = self.first_at(x, scratch);
+        let (f, unusual, total) = self.first_at(x, scratch, out);
         // Only a point near an edge's line can be on the boundary.
         let total = if unusual {
             let location = self.locate(x, f.a, offsets, out);
@@ -651,7 +660,7 @@ impl<T: Real> FloaterHormannKos<T> {
                 }
             }
         } else {
-            self.weights(&f, out)
+            total
         };
         normalize(out, total).map(|_| Location::Off)
     }
@@ -730,7 +739,7 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
     ) -> Result<T, EvalError> {
         check_query(x, out, self.vertices.len())?;
         let (offsets, scratch) = self.scratch(workspace);
-        let (f, unusual) = self.first_at(x, scratch);
+        let (f, unusual, _) = self.first_at(x, scratch, out);
         if let Some(error) = self.locate(x, f.a, offsets, out).boundary_error(|v| v) {
             return Err(error);
         }
@@ -749,7 +758,6 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
             }
             return Ok(total);
         }
-        self.weights(&f, out);
         Ok(rescale(out, unit))
     }
 }
@@ -759,7 +767,7 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
 /// pole), or not finite, are handed back.
 impl<T: Real> BlockKernel<T, 2> for FloaterHormannKos<T> {
     fn block_scratch_len(&self) -> usize {
-        4 * self.vertices.len()
+        5 * self.vertices.len()
     }
 
     #[inline(always)]
@@ -771,20 +779,17 @@ impl<T: Real> BlockKernel<T, 2> for FloaterHormannKos<T> {
     ) -> u32 {
         let n = self.vertices.len();
         let redo = kernel::unusable_lanes(x, &rows, n);
-        if redo != 0 || scratch.len() != 4 * n {
+        if redo != 0 || scratch.len() != 5 * n {
             return ALL_LANES;
         }
-        let mut f = FirstPass::split(scratch, n);
+        let (pass, w) = scratch.split_at_mut(4 * n);
+        let mut f = FirstPass::split(pass, n);
         let xs = Lanes(x.map(|p| p[0] * self.inv_scale));
         let ys = Lanes(x.map(|p| p[1] * self.inv_scale));
-        let redo = self.first(xs, ys, &mut f).bits();
-        if redo == ALL_LANES {
-            return redo;
-        }
-        let mut rows = BlockRows::new(rows, n);
-        let total = self.weights(&f, &mut rows);
+        let (unusual, total) = self.first_and_weights((xs, ys), &mut f, w);
+        let redo = unusual.bits();
         // Normalize, as `normalize` does.
         let usable = !LaneMask::from_bits(redo) & !total.eq(Lanes::zero()) & total.is_finite();
-        redo | rows.normalize(total, usable, normalized)
+        kernel::write_rows(rows, w, total, usable, normalized)
     }
 }
