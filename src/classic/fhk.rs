@@ -256,14 +256,15 @@ struct VertexData<T> {
     corner: T,
 }
 
-/// The per-edge and per-vertex values of the first pass, `n` each.
+/// The per-edge and per-vertex values of the first pass, `n` each (only the areas for `alpha`
+/// = 0 and 2).
 struct FirstPass<'a, V> {
     /// `A2_k = 2 A_k = (P_{k+1} - P_k) x (X - P_k)`, the doubled area of `(X, P_k, P_{k+1})`.
     a: &'a mut [V],
     /// `1 / A2_k`.
     q: &'a mut [V],
-    /// `c_k = r_k^alpha` and `B2_k = 2 B_k = (X - P_{k-1}) x (P_{k+1} - P_{k-1})` (unless
-    /// `alpha = 0`).
+    /// `c_k = r_k^alpha` and `B2_k = 2 B_k = (X - P_{k-1}) x (P_{k+1} - P_{k-1})` (for
+    /// `alpha` other than 0 and 2).
     c: &'a mut [V],
     b: &'a mut [V],
 }
@@ -316,97 +317,247 @@ fn numerator<V: Num>([c_prev, c_k, c_next]: [V; 3], [a_prev, a_k]: [V; 2], b_k: 
     c_next * a_prev + c_k * b_k + c_prev * a_k
 }
 
-/// Edge `k` of the first pass, from `D_k = X - P_k` (into `d`) and `D_{k-1}` (in `d`
-/// before): its area into `f.a`, `c_k` and `B2_k` into `f.c` and `f.b` when `WITH_C`; the
-/// least `side A2_k - near_k` so far into `least`; its area. (`side A2_k` is `|A2_k|` where
-/// the point is on the polygon's side of the edge's line, negative beyond; the difference
-/// is zero or below exactly where `side A2_k <= near_k`: two numbers' difference rounds to
-/// zero only where they are equal. One subtraction and one `minpd` per edge, instead of a
-/// comparison, which the compiler turned into several instructions on the masks.)
+/// Whether the point `(xs, ys)` is farther than `sqrt(far2)` from the last vertex, and the
+/// start of the least `side A2_k - near_k` ([`edge_area`]).
 #[inline(always)]
-fn first_edge<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
+fn reliability_start<T: Real, V: Num<Scalar = T>>(
+    geometry: &[VertexData<T>],
+    (xs, ys): (V, V),
+    far2: T,
+) -> (V::Mask, V) {
+    let last = &geometry[geometry.len() - 1];
+    let d = (xs - V::splat(last.px), ys - V::splat(last.py));
+    let far = (d.0 * d.0 + d.1 * d.1).gt(V::splat(far2));
+    (far, V::splat(tolerance::largest_finite::<T>()))
+}
+
+/// Edge `k`'s `D_k = X - P_k` and doubled area `A2_k`, with the least `side A2_k - near_k` so
+/// far into `least`. (`side A2_k` is `|A2_k|` where the point is on the polygon's side of the
+/// edge's line, negative beyond; the difference is zero or below exactly where `side A2_k <=
+/// near_k`: two numbers' difference rounds to zero only where they are equal. One subtraction
+/// and one `minpd` per edge, where a comparison per edge compiled to several instructions on
+/// the masks.)
+#[inline(always)]
+fn edge_area<T: Real, V: Num<Scalar = T>>(
+    g: &VertexData<T>,
+    (xs, ys, side): (V, V, T),
+    least: &mut V,
+) -> ((V, V), V) {
+    let d = (xs - V::splat(g.px), ys - V::splat(g.py));
+    let area = doubled_area(g, d);
+    *least = least.lesser(area * V::splat(side) - V::splat(g.near));
+    (d, area)
+}
+
+/// Edge `k` of the first pass of [`weights`], from `D_{k-1}` in `d` ([`edge_area`], `D_k` into
+/// `d`): its area into `f.a`, `c_k` and `B2_k` into `f.c` and `f.b`; its area.
+#[inline(always)]
+fn first_edge<T: Real, V: Num<Scalar = T>>(
     (g, k): (&VertexData<T>, usize),
     power: Power<T>,
-    (xs, ys, side): (V, V, V),
+    point: (V, V, T),
     (d, least): (&mut (V, V), &mut V),
     f: &mut FirstPass<'_, V>,
 ) -> V {
     let prev = *d;
-    *d = (xs - V::splat(g.px), ys - V::splat(g.py));
-    let area = doubled_area(g, *d);
-    *least = least.lesser(area * side - V::splat(g.near));
-    if WITH_C {
-        (f.c[k], f.b[k]) = (distance_power(power, *d), spread_area(g, prev));
-    }
+    let area;
+    (*d, area) = edge_area(g, point, least);
+    (f.c[k], f.b[k]) = (distance_power(power, *d), spread_area(g, prev));
     f.a[k] = area;
     area
 }
 
 /// Vertex `k`'s weight (with `p = k - 1` and `nx = k + 1`, cyclically) of [`weights`].
 #[inline(always)]
-fn vertex_weight<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
-    geometry: &[VertexData<T>],
-    f: &FirstPass<'_, V>,
-    (k, p, nx): (usize, usize, usize),
-) -> V {
-    let numerator = if WITH_C {
-        numerator([f.c[p], f.c[k], f.c[nx]], [f.a[p], f.a[k]], f.b[k])
-    } else {
-        V::splat(geometry[k].corner)
-    };
-    numerator * f.q[p] * f.q[k]
+fn vertex_weight<V: Num>(f: &FirstPass<'_, V>, (k, p, nx): (usize, usize, usize)) -> V {
+    numerator([f.c[p], f.c[k], f.c[nx]], [f.a[p], f.a[k]], f.b[k]) * f.q[p] * f.q[k]
 }
 
 /// The weight of vertex `k` (neither the first nor the last) into `w[k]`; the weight.
 #[inline(always)]
-fn put_weight<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
-    geometry: &[VertexData<T>],
-    f: &FirstPass<'_, V>,
-    k: usize,
-    w: &mut [V],
-) -> V {
-    w[k] = vertex_weight::<T, V, WITH_C>(geometry, f, (k, k - 1, k + 1));
+fn put_weight<V: Num>(f: &FirstPass<'_, V>, k: usize, w: &mut [V]) -> V {
+    w[k] = vertex_weight(f, (k, k - 1, k + 1));
     w[k]
 }
 
 /// The weights of vertices `k` to `k + 3` (none of them the first or the last) into `w`; their
 /// sum, added in pairs.
 #[inline(always)]
-fn four_weights<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
-    geometry: &[VertexData<T>],
-    f: &FirstPass<'_, V>,
-    k: usize,
-    w: &mut [V],
-) -> V {
+fn four_weights<V: Num>(f: &FirstPass<'_, V>, k: usize, w: &mut [V]) -> V {
     let group = [
-        vertex_weight::<T, V, WITH_C>(geometry, f, (k, k - 1, k + 1)),
-        vertex_weight::<T, V, WITH_C>(geometry, f, (k + 1, k, k + 2)),
-        vertex_weight::<T, V, WITH_C>(geometry, f, (k + 2, k + 1, k + 3)),
-        vertex_weight::<T, V, WITH_C>(geometry, f, (k + 3, k + 2, k + 4)),
+        vertex_weight(f, (k, k - 1, k + 1)),
+        vertex_weight(f, (k + 1, k, k + 2)),
+        vertex_weight(f, (k + 2, k + 1, k + 3)),
+        vertex_weight(f, (k + 3, k + 2, k + 4)),
     ];
     w[k..k + 4].copy_from_slice(&group);
     (group[0] + group[1]) + (group[2] + group[3])
 }
 
-/// The first pass and the weights for the point `(xs, ys)` (scaled), in one sweep over the
-/// edges, four at a time with one division for their `1 / A2` ([`reciprocals`]; the last
-/// `n % 4` by division). Vertex `k`'s weight `w_k = N_k / (A2_{k-1} A2_k)` (half of Eq. 3's,
-/// whose areas are not doubled), with `N_k = c_{k+1} A2_{k-1} + c_k B2_k + c_{k-1} A2_k` (the
-/// corner's doubled area when `c = 1`, without `WITH_C`), goes into `w` as soon as the edges
-/// it needs are done (`c_{k+1}` the last: the weights of vertices `k - 1` to `k + 2` after
-/// edges `k` to `k + 3`), vertex 0's last.
-///
-/// Returns the weights' sum (four at a time in pairs) and the mask of points whose weights
-/// are not reliable, for which the caller takes [`robust_weights`]: those farther than
-/// `sqrt(far2)` from the last vertex (their numerators cancel), and those with an area of
-/// unusual size, `side A2_k <= near_k` (outside the polygon, near an edge's line, or too
-/// small for [`reciprocals`], see [`VertexData::near`]). No area of a nearer point is too
-/// large for [`reciprocals`]: the polygon is scaled to within a factor 2 of unit size, so that
-/// its bounding box's diagonal `L` is at most `2 sqrt(2)`, and `|A2_k| <= |e_k| |D_k| <= L (2L
-/// + L) <= 24`, far below the largest
-/// number [`reciprocals`] takes ([`ProductRange`]: `2^28` in `f32`).
+/// [`weights`] for `alpha = 0` (Wachspress coordinates, whose numerators are the corners'
+/// doubled areas): `w_k = corner_k / (A2_{k-1} A2_k)`, vertex `k`'s with edge `k`, vertex 0's
+/// last (from edge `n - 1`'s), nothing per vertex through memory; returns what [`weights`]
+/// does.
 #[inline(always)]
-fn weights<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
+fn wachspress_weights<T: Real, V: Num<Scalar = T>>(
+    geometry: &[VertexData<T>],
+    (xs, ys): (V, V),
+    (far2, side): (T, T),
+    a: &mut [V],
+    w: &mut [V],
+) -> (V::Mask, V) {
+    let n = geometry.len();
+    let (a, w) = (&mut a[..n], &mut w[..n]);
+    let (far, mut least) = reliability_start(geometry, (xs, ys), far2);
+    let point = (xs, ys, side);
+    // `1 / A2` of the previous edge and of edge 0.
+    let (mut q_prev, mut q_first) = (V::zero(), V::zero());
+    let mut total = V::zero();
+    let whole = n - n % 4;
+    for k in (0..whole).step_by(4) {
+        let mut area = [V::zero(); 4];
+        for (j, area) in area.iter_mut().enumerate() {
+            (_, *area) = edge_area(&geometry[k + j], point, &mut least);
+        }
+        a[k..k + 4].copy_from_slice(&area);
+        let q = reciprocals(area);
+        let ws = [
+            V::splat(geometry[k].corner) * q_prev * q[0],
+            V::splat(geometry[k + 1].corner) * q[0] * q[1],
+            V::splat(geometry[k + 2].corner) * q[1] * q[2],
+            V::splat(geometry[k + 3].corner) * q[2] * q[3],
+        ];
+        w[k..k + 4].copy_from_slice(&ws);
+        total = if k == 0 {
+            q_first = q[0];
+            (ws[1] + ws[2]) + ws[3]
+        } else {
+            total + ((ws[0] + ws[1]) + (ws[2] + ws[3]))
+        };
+        q_prev = q[3];
+    }
+    for (k, g) in geometry.iter().enumerate().skip(whole) {
+        (_, a[k]) = edge_area(g, point, &mut least);
+        let q = V::one() / a[k];
+        if k == 0 {
+            q_first = q;
+        } else {
+            w[k] = V::splat(g.corner) * q_prev * q;
+            total = total + w[k];
+        }
+        q_prev = q;
+    }
+    w[0] = V::splat(geometry[0].corner) * q_prev * q_first;
+    let unusual = far | least.le(V::zero());
+    (unusual, total + w[0])
+}
+
+/// `D . e` for an offset `D` and an edge `e`.
+#[inline(always)]
+fn along<T: Real, V: Num<Scalar = T>>((dx, dy): (V, V), (ex, ey): (T, T)) -> V {
+    dx * V::splat(ex) + dy * V::splat(ey)
+}
+
+/// [`weights`] for `alpha = 2` (discrete harmonic coordinates) in the form of the cotangents:
+/// `w_k = s_{k-1} / A2_{k-1} - t_k / A2_k` with `s_k = D_k . e_k` and `t_k = D_{k+1} . e_k` the
+/// offsets of edge `k`'s ends along the edge (`s_k / A2_k` and `-t_k / A2_k` are the cotangents
+/// of the angles at `P_k` and `P_{k+1}` in the triangle `(X, P_k, P_{k+1})`). It equals
+/// `N_k / (A2_{k-1} A2_k)` with `c = r^2` in exact arithmetic, with two products per edge and
+/// one difference per vertex instead of the three terms of `N_k`, and nothing per vertex
+/// through memory. Vertex `k`'s weight comes with edge `k + 1` (its `D_{k+1}`), vertex 0's last;
+/// returns what [`weights`] does.
+#[inline(always)]
+fn harmonic_weights<T: Real, V: Num<Scalar = T>>(
+    geometry: &[VertexData<T>],
+    (xs, ys): (V, V),
+    (far2, side): (T, T),
+    a: &mut [V],
+    w: &mut [V],
+) -> (V::Mask, V) {
+    let n = geometry.len();
+    let (a, w) = (&mut a[..n], &mut w[..n]);
+    let (far, mut least) = reliability_start(geometry, (xs, ys), far2);
+    let point = (xs, ys, side);
+    let last = &geometry[n - 1];
+    // Carried from edge to edge: the previous edge, `1 / A2` of the previous edge, `s / A2` of
+    // the two before; `t_{n-1}` (from `D_0`) and `t_0 / A2_0`, for the last vertex and the first.
+    let mut e_prev = (last.ex, last.ey);
+    let mut q_prev = V::zero();
+    let (mut sigma_2, mut sigma_1) = (V::zero(), V::zero());
+    let (mut t_last, mut tau_first) = (V::zero(), V::zero());
+    let mut total = V::zero();
+    let whole = n - n % 4;
+    for k in (0..whole).step_by(4) {
+        let (mut area, mut s, mut t) = ([V::zero(); 4], [V::zero(); 4], [V::zero(); 4]);
+        for j in 0..4 {
+            let g = &geometry[k + j];
+            let d;
+            (d, area[j]) = edge_area(g, point, &mut least);
+            (s[j], t[j]) = (along(d, (g.ex, g.ey)), along(d, e_prev));
+            e_prev = (g.ex, g.ey);
+        }
+        a[k..k + 4].copy_from_slice(&area);
+        let q = reciprocals(area);
+        let sigma = [s[0] * q[0], s[1] * q[1], s[2] * q[2], s[3] * q[3]];
+        // `t_{k+j-1} / A2_{k+j-1}`, and the weights of vertices `k - 1` to `k + 2`.
+        let tau = [t[0] * q_prev, t[1] * q[0], t[2] * q[1], t[3] * q[2]];
+        let ws = [
+            sigma_2 - tau[0],
+            sigma_1 - tau[1],
+            sigma[0] - tau[2],
+            sigma[1] - tau[3],
+        ];
+        if k == 0 {
+            (t_last, tau_first) = (t[0], tau[1]);
+            w[1..3].copy_from_slice(&ws[2..]);
+            total = ws[2] + ws[3];
+        } else {
+            w[k - 1..k + 3].copy_from_slice(&ws);
+            total = total + ((ws[0] + ws[1]) + (ws[2] + ws[3]));
+        }
+        (sigma_2, sigma_1, q_prev) = (sigma[2], sigma[3], q[3]);
+    }
+    for (k, g) in geometry.iter().enumerate().skip(whole) {
+        let d;
+        (d, a[k]) = edge_area(g, point, &mut least);
+        let q = V::one() / a[k];
+        let (sigma, t) = (along(d, (g.ex, g.ey)) * q, along(d, e_prev));
+        e_prev = (g.ex, g.ey);
+        match k {
+            0 => t_last = t,
+            1 => tau_first = t * q_prev,
+            _ => {
+                w[k - 1] = sigma_2 - t * q_prev;
+                total = total + w[k - 1];
+            }
+        }
+        (sigma_2, sigma_1, q_prev) = (sigma_1, sigma, q);
+    }
+    w[n - 1] = sigma_2 - t_last * q_prev;
+    w[0] = sigma_1 - tau_first;
+    let unusual = far | least.le(V::zero());
+    (unusual, (total + w[n - 1]) + w[0])
+}
+
+/// The weights for the point `(xs, ys)` (scaled) into `w`, for any `alpha` (but 0 and 2, which
+/// have sweeps of their own, [`wachspress_weights`] and [`harmonic_weights`]): vertex `k`'s
+/// `w_k = N_k / (A2_{k-1} A2_k)` (half of Eq. 3's, whose areas are not doubled), with `N_k =
+/// c_{k+1} A2_{k-1} + c_k B2_k + c_{k-1} A2_k`. One sweep over the edges, four at a time with
+/// one division for their `1 / A2` ([`reciprocals`]; the last `n % 4` by division), into `f`;
+/// each weight as soon as the edges it needs are done (`c_{k+1}` the last: the weights of
+/// vertices `k - 1` to `k + 2` after edges `k` to `k + 3`), vertex 0's last.
+///
+/// Returns the mask of points whose weights are not reliable, for which the caller takes
+/// [`robust_weights`], and the weights' sum (four at a time in pairs). Not reliable: the
+/// weights of a point farther than `sqrt(far2)` from the last vertex (their numerators
+/// cancel), and of one with an area of unusual size, `side A2_k <= near_k` (outside the
+/// polygon, near an edge's line, or too small for [`reciprocals`], see
+/// [`VertexData::near`]). No area of a nearer point is too large for [`reciprocals`]: the
+/// polygon is scaled to within a factor 2 of unit size, so that its bounding box's diagonal
+/// `L` is at most `2 sqrt(2)`, and `|A2_k| <= |e_k| |D_k| <= L (2L + L) <= 24`, far below the
+/// largest number [`reciprocals`] takes ([`ProductRange`]: `2^28` in `f32`).
+#[inline(always)]
+fn weights<T: Real, V: Num<Scalar = T>>(
     geometry: &[VertexData<T>],
     power: Power<T>,
     (xs, ys): (V, V),
@@ -418,9 +569,8 @@ fn weights<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
     let w = &mut w[..n];
     let last = &geometry[n - 1];
     let mut d = (xs - V::splat(last.px), ys - V::splat(last.py));
-    let far = (d.0 * d.0 + d.1 * d.1).gt(V::splat(far2));
-    let mut least = V::splat(tolerance::largest_finite::<T>());
-    let point = (xs, ys, V::splat(side));
+    let (far, mut least) = reliability_start(geometry, (xs, ys), far2);
+    let point = (xs, ys, side);
     let mut total = V::zero();
     let whole = n - n % 4;
     for k in (0..whole).step_by(4) {
@@ -428,29 +578,29 @@ fn weights<T: Real, V: Num<Scalar = T>, const WITH_C: bool>(
         for (j, area) in group.iter_mut().enumerate() {
             let state = (&mut d, &mut least);
             let edge = (&geometry[k + j], k + j);
-            *area = first_edge::<T, V, WITH_C>(edge, power, point, state, f);
+            *area = first_edge(edge, power, point, state, f);
         }
         f.q[k..k + 4].copy_from_slice(&reciprocals(group));
         if k == 0 {
             // Vertex 0 needs edge n - 1, vertex 3 `c_4`.
             for v in 1..3 {
-                total = total + put_weight::<T, V, WITH_C>(geometry, f, v, w);
+                total = total + put_weight(f, v, w);
             }
         } else {
-            total = total + four_weights::<T, V, WITH_C>(geometry, f, k - 1, w);
+            total = total + four_weights(f, k - 1, w);
         }
     }
     for (k, g) in geometry.iter().enumerate().skip(whole) {
         let state = (&mut d, &mut least);
-        let area = first_edge::<T, V, WITH_C>((g, k), power, point, state, f);
+        let area = first_edge((g, k), power, point, state, f);
         f.q[k] = V::one() / area;
     }
     let done = if whole == 0 { 1 } else { whole - 1 };
     for v in done..n - 1 {
-        total = total + put_weight::<T, V, WITH_C>(geometry, f, v, w);
+        total = total + put_weight(f, v, w);
     }
-    w[n - 1] = vertex_weight::<T, V, WITH_C>(geometry, f, (n - 1, n - 2, 0));
-    w[0] = vertex_weight::<T, V, WITH_C>(geometry, f, (0, n - 1, 1));
+    w[n - 1] = vertex_weight(f, (n - 1, n - 2, 0));
+    w[0] = vertex_weight(f, (0, n - 1, 1));
     let unusual = far | least.le(V::zero());
     (unusual, (total + w[n - 1]) + w[0])
 }
@@ -603,10 +753,10 @@ impl<T: Real> FloaterHormannKos<T> {
         w: &mut [V],
     ) -> (V::Mask, V) {
         let (g, p, limits) = (&self.geometry, self.power, (self.far2, self.side));
-        if self.power == Power::Zero {
-            weights::<T, V, false>(g, p, (xs, ys), limits, f, w)
-        } else {
-            weights::<T, V, true>(g, p, (xs, ys), limits, f, w)
+        match self.power {
+            Power::Zero => wachspress_weights(g, (xs, ys), limits, f.a, w),
+            Power::Two => harmonic_weights(g, (xs, ys), limits, f.a, w),
+            _ => weights(g, p, (xs, ys), limits, f, w),
         }
     }
 

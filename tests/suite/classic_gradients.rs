@@ -1349,6 +1349,96 @@ fn floater_hormann_kos_gradients_match_the_reference_at_every_distance() {
     );
 }
 
+/// The values of Floater–Hormann–Kós coordinates (alpha 0, 1, 2: Wachspress, mean value,
+/// discrete harmonic; one point at a time and in a batch) against the reference's, on convex
+/// polygons of 6, 9, 11 and 32 vertices (every remainder of the sweeps' groups of four): at
+/// random points inside, next to edges from inside (1e-3 to 1e-14: the block kernel's form
+/// down to the robust form's threshold and beyond), next to vertices (1e-2 to 1e-14) and
+/// outside (the robust form), the largest error relative to the largest coordinate (at least
+/// 1): 1.5e-15 where the block kernel's forms hold (inside, next to edges and vertices), 2e-13
+/// outside (the robust form, 9e-14 at worst). Wachspress and discrete harmonic coordinates take
+/// sweeps of their own (the corners' areas over two areas; the cotangent form `s_{k-1} /
+/// A2_{k-1} - t_k / A2_k`), the other members the numerators of Eq. 3, which the reference
+/// takes for all. (With Eq. 3's numerators, discrete harmonic coordinates were off by 1.8e-15
+/// next to edges and vertices, which fails here; the cotangent form by 7.8e-16.)
+#[test]
+fn floater_hormann_kos_values_match_the_reference() {
+    let mut rng = Rng(47);
+    let mut worst = [[0.0f64; 4]; 3];
+    let mut polygons = convex_polygons();
+    polygons.push(
+        gbc::shapes::regular_polygon(11, 1.0)
+            .iter()
+            .map(|p| Point::from([1.5 * p[0] - 0.2, p[1] + 0.4]))
+            .collect(),
+    );
+    polygons.push(gbc::shapes::regular_polygon(32, 2.0));
+    for v in polygons {
+        let n = v.len();
+        let centre = v.iter().sum::<Point<f64, 2>>() / n as f64;
+        let mut points: Vec<(usize, Point<f64, 2>)> = Vec::new();
+        for _ in 0..100 {
+            let k = (rng.next_u64() % n as u64) as usize;
+            let edge = v[k] + (v[(k + 1) % n] - v[k]) * rng.uniform(0.0, 1.0);
+            points.push((0, centre + (edge - centre) * rng.uniform(0.0, 0.99)));
+        }
+        for i in 0..n {
+            for t in [0.5, 0.03, 0.97] {
+                for h in [1e-3, 1e-6, 1e-9, 1e-12, 1e-14] {
+                    let [a, b] = next_to_edge(&v, i, t, h);
+                    let inside = if (a - centre).norm() < (b - centre).norm() {
+                        a
+                    } else {
+                        b
+                    };
+                    points.push((1, inside));
+                }
+            }
+        }
+        for p in &v {
+            let inward = (centre - p).normalize();
+            for r in [1e-2, 1e-5, 1e-8, 1e-12, 1e-14] {
+                points.push((2, p + inward * r));
+            }
+        }
+        for _ in 0..40 {
+            let x = centre + rng.unit::<2>() * rng.uniform(1.2, 3.0) * (v[0] - centre).norm();
+            points.push((3, x));
+        }
+        let xs: Vec<Point<f64, 2>> = points.iter().map(|(_, x)| *x).collect();
+        for (m, alpha) in [0, 1, 2].into_iter().enumerate() {
+            let c = gbc::FloaterHormannKos::new(v.clone(), f64::from(alpha)).unwrap();
+            let mut batch = vec![0.0; xs.len() * n];
+            c.evaluate_rows(&xs, &mut Workspace::new(), &mut batch)
+                .unwrap();
+            for ((class, x), row) in points.iter().zip(batch.chunks(n)) {
+                let l = match c.coordinates(x) {
+                    Ok(l) => l,
+                    // Outside, at a pole (where the sum of the weights vanishes).
+                    Err(EvalError::Undefined) if *class == 3 => continue,
+                    Err(e) => panic!("{e} at {x:?}"),
+                };
+                assert_eq!(row, &l[..], "a batch row differs from one point at {x:?}");
+                let (reference, _) = fhk_reference(&v, alpha, x);
+                let error = gradient_error(&l, &reference);
+                let bound = if *class == 3 { 2e-13 } else { 1.5e-15 };
+                assert!(
+                    error < bound,
+                    "alpha {alpha}: {error:e} at {x:?}:\n{l:?}\n{reference:?}"
+                );
+                worst[m][*class] = worst[m][*class].max(error);
+            }
+        }
+    }
+    for (alpha, w) in worst.iter().enumerate() {
+        eprintln!(
+            "FloaterHormannKos alpha {alpha} values: inside {:.1e}, next to edges {:.1e}, next \
+             to vertices {:.1e}, outside {:.1e}",
+            w[0], w[1], w[2], w[3]
+        );
+    }
+}
+
 #[test]
 fn floater_hormann_kos_gradients_far_away() {
     let mut worst = Worst::default();
