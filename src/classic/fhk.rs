@@ -85,8 +85,8 @@ enum Robust<V, T> {
 
 /// The weights at the scaled point `(xs, ys)` in a form without cancellation, overflow or
 /// underflow at any distance (for the points the first pass flags: far away, next to a
-/// vertex, near an edge's line), from the doubled areas `a` of the first pass (or of
-/// [`FloaterHormannKos::locate`]), into `out`, as `w_k f_0 f_1` for common factors `f_i > 0`;
+/// vertex, near an edge's line), from the doubled areas `a` of
+/// [`FloaterHormannKos::locate`], into `out`, as `w_k f_0 f_1` for common factors `f_i > 0`;
 /// returns their sum (far away, the sum from linear precision, without cancellation) and
 /// `[f_0, f_1]`. [`EvalError::Undefined`] where an area is zero (on the line through an edge, off
 /// the boundary). For one point (`V = T`) or one point with its gradient (`V` a dual number).
@@ -256,8 +256,9 @@ struct VertexData<T> {
     corner: T,
 }
 
-/// The per-edge and per-vertex values of the first pass, `n` each (only the areas for `alpha`
-/// = 0 and 2).
+/// The per-edge and per-vertex values of the first pass of [`weights`], `n` each (unused for
+/// `alpha` = 0 and 2), and the areas that [`FloaterHormannKos::locate`] puts in `a` for
+/// [`robust_weights`].
 struct FirstPass<'a, V> {
     /// `A2_k = 2 A_k = (P_{k+1} - P_k) x (X - P_k)`, the doubled area of `(X, P_k, P_{k+1})`.
     a: &'a mut [V],
@@ -403,11 +404,10 @@ fn wachspress_weights<T: Real, V: Num<Scalar = T>>(
     geometry: &[VertexData<T>],
     (xs, ys): (V, V),
     (far2, side): (T, T),
-    a: &mut [V],
     w: &mut [V],
 ) -> (V::Mask, V) {
     let n = geometry.len();
-    let (a, w) = (&mut a[..n], &mut w[..n]);
+    let w = &mut w[..n];
     let (far, mut least) = reliability_start(geometry, (xs, ys), far2);
     let point = (xs, ys, side);
     // `1 / A2` of the previous edge and of edge 0.
@@ -416,10 +416,9 @@ fn wachspress_weights<T: Real, V: Num<Scalar = T>>(
     let whole = n - n % 4;
     for k in (0..whole).step_by(4) {
         let mut area = [V::zero(); 4];
-        for (j, area) in area.iter_mut().enumerate() {
-            (_, *area) = edge_area(&geometry[k + j], point, &mut least);
+        for (j, a) in area.iter_mut().enumerate() {
+            (_, *a) = edge_area(&geometry[k + j], point, &mut least);
         }
-        a[k..k + 4].copy_from_slice(&area);
         let q = reciprocals(area);
         let ws = [
             V::splat(geometry[k].corner) * q_prev * q[0],
@@ -437,8 +436,8 @@ fn wachspress_weights<T: Real, V: Num<Scalar = T>>(
         q_prev = q[3];
     }
     for (k, g) in geometry.iter().enumerate().skip(whole) {
-        (_, a[k]) = edge_area(g, point, &mut least);
-        let q = V::one() / a[k];
+        let (_, area) = edge_area(g, point, &mut least);
+        let q = V::one() / area;
         if k == 0 {
             q_first = q;
         } else {
@@ -462,20 +461,19 @@ fn along<T: Real, V: Num<Scalar = T>>((dx, dy): (V, V), (ex, ey): (T, T)) -> V {
 /// `w_k = s_{k-1} / A2_{k-1} - t_k / A2_k` with `s_k = D_k . e_k` and `t_k = D_{k+1} . e_k` the
 /// offsets of edge `k`'s ends along the edge (`s_k / A2_k` and `-t_k / A2_k` are the cotangents
 /// of the angles at `P_k` and `P_{k+1}` in the triangle `(X, P_k, P_{k+1})`). It equals
-/// `N_k / (A2_{k-1} A2_k)` with `c = r^2` in exact arithmetic, with two products per edge and
-/// one difference per vertex instead of the three terms of `N_k`, and nothing per vertex
-/// through memory. Vertex `k`'s weight comes with edge `k + 1` (its `D_{k+1}`), vertex 0's last;
+/// `N_k / (A2_{k-1} A2_k)` with `c = r^2` in exact arithmetic, with two dot products and two
+/// multiplications per edge and one difference per vertex instead of `c_k`, `B2_k` and the
+/// three terms of `N_k`, and nothing per vertex through memory. Vertex `k`'s weight comes with edge `k + 1` (its `D_{k+1}`), vertex 0's last;
 /// returns what [`weights`] does.
 #[inline(always)]
 fn harmonic_weights<T: Real, V: Num<Scalar = T>>(
     geometry: &[VertexData<T>],
     (xs, ys): (V, V),
     (far2, side): (T, T),
-    a: &mut [V],
     w: &mut [V],
 ) -> (V::Mask, V) {
     let n = geometry.len();
-    let (a, w) = (&mut a[..n], &mut w[..n]);
+    let w = &mut w[..n];
     let (far, mut least) = reliability_start(geometry, (xs, ys), far2);
     let point = (xs, ys, side);
     let last = &geometry[n - 1];
@@ -496,7 +494,6 @@ fn harmonic_weights<T: Real, V: Num<Scalar = T>>(
             (s[j], t[j]) = (along(d, (g.ex, g.ey)), along(d, e_prev));
             e_prev = (g.ex, g.ey);
         }
-        a[k..k + 4].copy_from_slice(&area);
         let q = reciprocals(area);
         let sigma = [s[0] * q[0], s[1] * q[1], s[2] * q[2], s[3] * q[3]];
         // `t_{k+j-1} / A2_{k+j-1}`, and the weights of vertices `k - 1` to `k + 2`.
@@ -518,9 +515,8 @@ fn harmonic_weights<T: Real, V: Num<Scalar = T>>(
         (sigma_2, sigma_1, q_prev) = (sigma[2], sigma[3], q[3]);
     }
     for (k, g) in geometry.iter().enumerate().skip(whole) {
-        let d;
-        (d, a[k]) = edge_area(g, point, &mut least);
-        let q = V::one() / a[k];
+        let (d, area) = edge_area(g, point, &mut least);
+        let q = V::one() / area;
         let (sigma, t) = (along(d, (g.ex, g.ey)) * q, along(d, e_prev));
         e_prev = (g.ex, g.ey);
         match k {
@@ -754,8 +750,8 @@ impl<T: Real> FloaterHormannKos<T> {
     ) -> (V::Mask, V) {
         let (g, p, limits) = (&self.geometry, self.power, (self.far2, self.side));
         match self.power {
-            Power::Zero => wachspress_weights(g, (xs, ys), limits, f.a, w),
-            Power::Two => harmonic_weights(g, (xs, ys), limits, f.a, w),
+            Power::Zero => wachspress_weights(g, (xs, ys), limits, w),
+            Power::Two => harmonic_weights(g, (xs, ys), limits, w),
             _ => weights(g, p, (xs, ys), limits, f, w),
         }
     }
@@ -912,9 +908,9 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
     }
 }
 
-/// [`FloaterHormannKos::evaluate`] for [`LANES`] points at once, through the same passes;
+/// [`FloaterHormannKos::evaluate`] for [`LANES`] points at once, through the same sweeps;
 /// lanes with an area of unusual size (near an edge's line: possibly on the boundary or at a
-/// pole), or not finite, are handed back.
+/// pole), far away, or not finite, are handed back.
 impl<T: Real> BlockKernel<T, 2> for FloaterHormannKos<T> {
     fn block_scratch_len(&self) -> usize {
         5 * self.vertices.len()

@@ -1351,7 +1351,7 @@ fn floater_hormann_kos_gradients_match_the_reference_at_every_distance() {
 
 /// The values of Floater–Hormann–Kós coordinates (alpha 0, 1, 2: Wachspress, mean value,
 /// discrete harmonic; one point at a time and in a batch) against the reference's, on convex
-/// polygons of 6, 9, 11 and 32 vertices (every remainder of the sweeps' groups of four): at
+/// polygons of 3, 4, 6, 9, 11 and 32 vertices (no group of four, one, and every remainder): at
 /// random points inside, next to edges from inside (1e-3 to 1e-14: the block kernel's form
 /// down to the robust form's threshold and beyond), next to vertices (1e-2 to 1e-14) and
 /// outside (the robust form), the largest error relative to the largest coordinate (at least
@@ -1373,6 +1373,12 @@ fn floater_hormann_kos_values_match_the_reference() {
             .collect(),
     );
     polygons.push(gbc::shapes::regular_polygon(32, 2.0));
+    polygons.push(vec![
+        Point::from([0.0, 0.0]),
+        Point::from([1.0, 0.1]),
+        Point::from([0.3, 0.8]),
+    ]);
+    polygons.push(gbc::shapes::regular_polygon(4, 1.0));
     for v in polygons {
         let n = v.len();
         let centre = v.iter().sum::<Point<f64, 2>>() / n as f64;

@@ -1,6 +1,8 @@
 //! Gradients of the Floater–Hormann–Kós coordinates: the value path's formulas
-//! ([`doubled_area`], [`distance_power`], [`spread_area`], [`numerator`]) with dual numbers
-//! ([`Dual`]), normalized in a form that stays accurate next to the boundary.
+//! ([`doubled_area`], [`distance_power`], [`spread_area`], [`numerator`]: Eq. 3's numerators
+//! for every `alpha`, where the values of Wachspress and discrete harmonic coordinates take
+//! sweeps of their own, equal to them in exact arithmetic) with dual numbers ([`Dual`]),
+//! normalized in a form that stays accurate next to the boundary.
 //!
 //! Next to edge `m` (where `A2_m`, the doubled area of `(X, P_m, P_{m+1})`, vanishes) the
 //! weights of its two vertices grow like `1 / A2_m`, next to a vertex like
