@@ -463,8 +463,8 @@ fn along<T: Real, V: Num<Scalar = T>>((dx, dy): (V, V), (ex, ey): (T, T)) -> V {
 /// of the angles at `P_k` and `P_{k+1}` in the triangle `(X, P_k, P_{k+1})`). It equals
 /// `N_k / (A2_{k-1} A2_k)` with `c = r^2` in exact arithmetic, with two dot products and two
 /// multiplications per edge and one difference per vertex instead of `c_k`, `B2_k` and the
-/// three terms of `N_k`, and nothing per vertex through memory. Vertex `k`'s weight comes with edge `k + 1` (its `D_{k+1}`), vertex 0's last;
-/// returns what [`weights`] does.
+/// three terms of `N_k`, and nothing per vertex through memory. Vertex `k`'s weight comes with
+/// edge `k + 1` (its `D_{k+1}`), vertex 0's last; returns what [`weights`] does.
 #[inline(always)]
 fn harmonic_weights<T: Real, V: Num<Scalar = T>>(
     geometry: &[VertexData<T>],

@@ -850,6 +850,27 @@ fn mean_value_3d_errors(
     rows
 }
 
+/// Triangle `t` of `v`'s unit normal (by the orientation of its vertices).
+fn triangle_normal(v: &[Point<f64, 3>], t: &[usize; 3]) -> Point<f64, 3> {
+    (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize()
+}
+
+/// Triangle `t` of `v`'s unit normal `N`, the unit vector `u` along its first edge and
+/// `w = N x u`.
+fn triangle_frame(
+    v: &[Point<f64, 3>],
+    t: &[usize; 3],
+) -> (Point<f64, 3>, Point<f64, 3>, Point<f64, 3>) {
+    let normal = triangle_normal(v, t);
+    let u = (v[t[1]] - v[t[0]]).normalize();
+    (normal, u, normal.cross(&u))
+}
+
+/// Triangle `t` of `v`'s edges `(P_k, P_{k+1})`, `k = 0, 1, 2`.
+fn triangle_edges(v: &[Point<f64, 3>], t: &[usize; 3]) -> [(Point<f64, 3>, Point<f64, 3>); 3] {
+    std::array::from_fn(|k| (v[t[k]], v[t[(k + 1) % 3]]))
+}
+
 /// `MeanValue3d`'s values against the double-double reference ([`mvc3d_reference`]: the
 /// textbook angles, which cancel far from a triangle but keep 32 digits), relative to
 /// max(1, |lambda|), and batch rows against single points: random points (every rule of the
@@ -873,7 +894,7 @@ fn mean_value_3d_values_match_the_reference_everywhere() {
         }
         for t in f.iter().take(12) {
             let centre = (v[t[0]] + v[t[1]] + v[t[2]]) / 3.0;
-            let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
+            let normal = triangle_normal(&v, t);
             let mid = v[t[0]] * 0.6 + v[t[1]] * 0.4;
             let inward = (v[t[2]] - mid).normalize();
             for h in [1e-3, 1e-6, 1e-9, 1e-12, 1e-14] {
@@ -906,11 +927,8 @@ fn mean_value_3d_values_match_the_reference_everywhere() {
             }
         }
         for t in f.iter().take(12) {
-            let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
-            let u = (v[t[1]] - v[t[0]]).normalize();
-            let w = normal.cross(&u);
-            for k in 0..3 {
-                let (p, q) = (v[t[k]], v[t[(k + 1) % 3]]);
+            let (normal, u, w) = triangle_frame(&v, t);
+            for (p, q) in triangle_edges(&v, t) {
                 for r in [1e-6, 1e-10, 1e-14] {
                     let turn = rng.uniform(0.0, std::f64::consts::TAU);
                     // (With a part in a generic direction: on a cube the point is otherwise
@@ -966,9 +984,8 @@ fn mean_value_3d_is_defined_arbitrarily_close_to_the_lines_of_edges() {
     for v in [cube, rotated_dented_cube().0] {
         let c = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
         for t in &f {
-            let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
-            for k in 0..3 {
-                let (p, q) = (v[t[k]], v[t[(k + 1) % 3]]);
+            let (normal, _, _) = triangle_frame(&v, t);
+            for (p, q) in triangle_edges(&v, t) {
                 let on_line = q + (q - p) * 0.5;
                 let l0 = c.coordinates(&on_line).unwrap();
                 // (At 1e-10 the coordinates differ by about that much.)
@@ -1005,11 +1022,8 @@ fn mean_value_3d_gradients_over_vertices_and_beyond_edges() {
     for (v, f) in meshes().into_iter().chain([rotated_dented_cube()]) {
         let c = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
         for t in f.iter().take(12) {
-            let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
-            let u = (v[t[1]] - v[t[0]]).normalize();
-            let w = normal.cross(&u);
-            for k in 0..3 {
-                let (p, q) = (v[t[k]], v[t[(k + 1) % 3]]);
+            let (normal, u, w) = triangle_frame(&v, t);
+            for (p, q) in triangle_edges(&v, t) {
                 let off = normal + normal.cross(&(q - p)).normalize() * 0.37;
                 for r in [1e-6, 1e-10, 1e-14] {
                     let turn = rng.uniform(0.0, std::f64::consts::TAU);
@@ -1031,7 +1045,7 @@ fn mean_value_3d_gradients_over_vertices_and_beyond_edges() {
                         // of any triangle's plane, which on the cube holds most of these
                         // points: there the identities only.)
                         let plane = f.iter().fold(f64::INFINITY, |m, t| {
-                            let n = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
+                            let n = triangle_normal(&v, t);
                             m.min(n.dot(&(x - v[t[0]])).abs())
                         });
                         let (l, g) = with_gradients(&c, &x).unwrap();
@@ -1089,13 +1103,13 @@ fn mean_value_3d_gradients_next_to_faces_edges_and_vertices() {
     let faces = mean_value_3d_errors(&[1e-3, 1e-6, 1e-9, 1e-12, 1e-14], |v, f, i, h| {
         let t = f[i];
         let centre = (v[t[0]] + v[t[1]] + v[t[2]]) / 3.0;
-        let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
+        let normal = triangle_normal(v, &t);
         vec![centre + normal * h, centre - normal * h]
     });
     let edges = mean_value_3d_errors(&[1e-3, 1e-6, 1e-9, 1e-12], |v, f, i, h| {
         let t = f[i];
         let mid = v[t[0]] * 0.6 + v[t[1]] * 0.4;
-        let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
+        let normal = triangle_normal(v, &t);
         let inward = (v[t[2]] - mid).normalize();
         vec![
             mid + (normal + inward) * h,
@@ -1158,7 +1172,7 @@ fn mean_value_3d_gradients_next_to_edges_down_to_1e_14() {
     for (v, f) in meshes() {
         let c = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
         for t in f.iter().take(10) {
-            let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
+            let normal = triangle_normal(&v, t);
             for along in [0.5, 0.75, 0.95] {
                 let on = v[t[0]] * along + v[t[1]] * (1.0 - along);
                 let inward = (v[t[2]] - on).normalize();
@@ -1627,9 +1641,8 @@ fn mean_value_3d_in_f32_is_as_accurate_as_f32_allows() {
             points.extend((0..20_000).map(|_| rng.point::<3>(1.5).map(|c| c as f32)));
         } else {
             for t in &f {
-                let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
-                for k in 0..3 {
-                    let (p, q) = (v[t[k]], v[t[(k + 1) % 3]]);
+                let (normal, _, _) = triangle_frame(&v, t);
+                for (p, q) in triangle_edges(&v, t) {
                     for h in [1e-3, 1e-6, 1e-10, -1e-3, -1e-6, -1e-10] {
                         points.push((q + (q - p) * 0.5 + normal * h).map(|c| c as f32));
                     }
@@ -1669,9 +1682,8 @@ fn mean_value_3d_gradients_in_f32_next_to_edges_lines_and_over_vertices() {
         let c64 = gbc::MeanValue3d::new(v.clone(), f.clone()).unwrap();
         let c32 = gbc::MeanValue3d::new(to_f32(&v), f.clone()).unwrap();
         for t in &f {
-            let normal = (v[t[1]] - v[t[0]]).cross(&(v[t[2]] - v[t[0]])).normalize();
-            for k in 0..3 {
-                let (p, q) = (v[t[k]], v[t[(k + 1) % 3]]);
+            let (normal, _, _) = triangle_frame(&v, t);
+            for (p, q) in triangle_edges(&v, t) {
                 for h in [1e-2, 1e-3, 1e-4] {
                     for x in [
                         q + (q - p) * 0.5 + normal * h,
