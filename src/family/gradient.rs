@@ -465,8 +465,10 @@ pub(super) fn normalize_gradients<T: Real, const N: usize>(
 /// take the form of [`super::gradient_near`]), out of range or with a failing custom `c` are
 /// handed back.
 impl<T: Real, const N: usize> GradientKernel<T, N> for YanSchaefer<T, N> {
-    /// (As the value kernel: see [`crate::kernel::arch`].)
-    const AVX512: bool = true;
+    /// AVX2, unlike the value kernel: with AVX-512 the compiler merges the duals' lanes into
+    /// 512-bit vectors with permutations between them, and the gradients ran 20 to 30% slower
+    /// (see [`crate::kernel::arch`]).
+    const AVX512: bool = false;
 
     fn gradient_scratch_len(&self) -> usize {
         self.gradient_data_len()
