@@ -52,10 +52,12 @@ pub(crate) trait BlockKernel<T: Real, const N: usize> {
 /// The instruction set a kernel is compiled for, detected at run time: AVX2 (`pulp`'s V3) where
 /// the CPU has it, and with `avx512` AVX-512 (V4: the same four lanes, with 32 vector
 /// registers instead of 16) where it has that. On an AVX-512 machine (the README's), the
-/// generic value kernel of the family (3D and up) runs 12 to 16% faster with it; the 2D kernels
-/// ran 3 to 30% slower, and the family's gradient kernel 20 to 30% slower (the compiler merged
-/// its duals' four-lane arrays into 512-bit vectors, with permutations between them), so they
-/// stay with AVX2. The results are the same bit for bit: every
+/// generic value kernel of the family (3D and up) runs 12 to 16% faster with it, and the closed
+/// polygons' gradient kernel 8 to 13%; the 2D value kernels ran 3 to 30% slower, the generic
+/// gradient kernel 20 to 30% slower (the compiler merged its duals' four-lane arrays into
+/// 512-bit vectors, with permutations between them), and the other 2D gradient kernels
+/// (`MeanValue2d`, Floater–Hormann–Kós, open 2D shapes) 0 to 25% slower, so they stay with
+/// AVX2. The results are the same bit for bit: every
 /// operation is an IEEE operation, rounded the same at any width.
 pub(crate) fn arch(avx512: bool) -> pulp::Arch {
     let arch = pulp::Arch::new();
