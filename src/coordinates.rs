@@ -2,7 +2,7 @@
 
 use crate::dual::Dual;
 use crate::error::EvalError;
-use crate::lanes::Lanes;
+use crate::lanes::{Lanes, WIDE};
 use crate::{Point, Real};
 
 /// Reusable scratch memory for evaluations.
@@ -15,6 +15,8 @@ pub struct Workspace<T: Real, const N: usize> {
     scalars: Vec<T>,
     /// Scratch of the kernels that evaluate several points at a time.
     pub(crate) lanes: Vec<Lanes<T>>,
+    /// The same for the kernels of eight lanes.
+    pub(crate) wide_lanes: Vec<Lanes<T, WIDE>>,
     /// Scratch of the gradient evaluations, for one point and for several at a time.
     pub(crate) duals: Vec<Dual<T, N>>,
     pub(crate) dual_lanes: Vec<Dual<Lanes<T>, N>>,
@@ -27,6 +29,7 @@ impl<T: Real, const N: usize> Workspace<T, N> {
             points: Vec::new(),
             scalars: Vec::new(),
             lanes: Vec::new(),
+            wide_lanes: Vec::new(),
             duals: Vec::new(),
             dual_lanes: Vec::new(),
         }

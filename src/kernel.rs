@@ -1,6 +1,6 @@
-//! The block driver: kernels that evaluate [`LANES`] points at once ([`BlockKernel`]), run over
-//! a whole batch under `pulp`'s run-time SIMD dispatch, with the lanes a kernel cannot take
-//! handed back to the one-point path.
+//! The block driver: kernels that evaluate [`LANES`] points at once, or [`WIDE`]
+//! ([`BlockKernel`]), run over a whole batch under `pulp`'s run-time SIMD dispatch, with the
+//! lanes a kernel cannot take handed back to the one-point path.
 //!
 //! A kernel computes its formulas with [`Lanes`] (the same generic functions the one-point path
 //! calls with the scalar), so every row it writes equals the one-point evaluation bit for bit;
@@ -13,7 +13,7 @@ use crate::coordinates::{
 };
 use crate::dual::Dual;
 use crate::error::EvalError;
-use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
+use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES, WIDE};
 use crate::num::{Mask, Num};
 use crate::{Point, Real};
 
@@ -29,8 +29,8 @@ pub(crate) fn wide_simd() -> bool {
     }
 }
 
-/// A kernel that evaluates [`LANES`] points at once.
-pub(crate) trait BlockKernel<T: Real, const N: usize> {
+/// A kernel that evaluates `L` points at once ([`LANES`] unless it says otherwise).
+pub(crate) trait BlockKernel<T: Real, const N: usize, const L: usize = LANES> {
     /// Whether the kernel runs with AVX-512 where the CPU has it ([`arch`]).
     const AVX512: bool = false;
 
@@ -43,10 +43,42 @@ pub(crate) trait BlockKernel<T: Real, const N: usize> {
     /// with the instruction set [`run_blocks`] dispatches to.
     fn evaluate_block(
         &self,
-        x: &[Point<T, N>; LANES],
-        rows: [&mut [T]; LANES],
-        scratch: &mut [Lanes<T>],
+        x: &[Point<T, N>; L],
+        rows: [&mut [T]; L],
+        scratch: &mut [Lanes<T, L>],
     ) -> u32;
+}
+
+/// The bit mask with each of `L` lanes set.
+#[inline(always)]
+pub(crate) const fn all_lanes<const L: usize>() -> u32 {
+    (1 << L) - 1
+}
+
+/// Where a [`Workspace`] keeps the scratch of kernels of `L` lanes.
+pub(crate) trait LaneScratch<T, const L: usize> {
+    /// The scratch, taken out of the workspace (put it back with [`LaneScratch::put`]).
+    fn take(&mut self) -> Vec<Lanes<T, L>>;
+    /// Puts the scratch back.
+    fn put(&mut self, scratch: Vec<Lanes<T, L>>);
+}
+
+impl<T: Real, const N: usize> LaneScratch<T, LANES> for Workspace<T, N> {
+    fn take(&mut self) -> Vec<Lanes<T, LANES>> {
+        std::mem::take(&mut self.lanes)
+    }
+    fn put(&mut self, scratch: Vec<Lanes<T, LANES>>) {
+        self.lanes = scratch;
+    }
+}
+
+impl<T: Real, const N: usize> LaneScratch<T, WIDE> for Workspace<T, N> {
+    fn take(&mut self) -> Vec<Lanes<T, WIDE>> {
+        std::mem::take(&mut self.wide_lanes)
+    }
+    fn put(&mut self, scratch: Vec<Lanes<T, WIDE>>) {
+        self.wide_lanes = scratch;
+    }
 }
 
 /// The instruction set a kernel is compiled for, detected at run time: AVX2 (`pulp`'s V3) where
@@ -70,11 +102,26 @@ pub(crate) fn arch(avx512: bool) -> pulp::Arch {
     arch
 }
 
+/// Whether blocks of [`WIDE`] lanes pay here: where the CPU has AVX-512 (one 512-bit register
+/// holds eight `f64`, and its square roots and divisions take as long as AVX2's of four; on
+/// the README's AMD machine 0.29 against 0.56 ns per square root, 0.15 against 0.29 per
+/// division). With AVX2 alone eight lanes would take two registers each.
+pub(crate) fn wide_lanes_pay() -> bool {
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    {
+        matches!(pulp::Arch::new(), pulp::Arch::V4(_))
+    }
+    #[cfg(not(any(target_arch = "x86", target_arch = "x86_64")))]
+    {
+        false
+    }
+}
+
 /// [`BarycentricCoordinates::evaluate_rows`] for `coords` with a block kernel: four points at a
 /// time through `kernel`, with the SIMD instructions [`arch`] picks for it (AVX2 where available,
 /// AVX-512 for a kernel whose `AVX512` is set, detected at run time by `pulp`), and the lanes the kernel hands back and the last
 /// `points.len() % LANES` points through `coords.evaluate`.
-pub(crate) fn run_blocks<T, const N: usize, C, K>(
+pub(crate) fn run_blocks<T, const N: usize, C, K, const L: usize>(
     coords: &C,
     kernel: &K,
     points: &[Point<T, N>],
@@ -84,19 +131,20 @@ pub(crate) fn run_blocks<T, const N: usize, C, K>(
 where
     T: Real,
     C: BarycentricCoordinates<T, N> + ?Sized,
-    K: BlockKernel<T, N>,
+    K: BlockKernel<T, N, L>,
+    Workspace<T, N>: LaneScratch<T, L>,
 {
     let n = coords.vertex_count();
     if !rows_fit(n, points.len(), out.len())? {
         return Ok(());
     }
     // The first points one at a time where that puts the blocks' rows mid-page.
-    let peel = page_peel(&[(out, 1)], n).min(points.len());
+    let peel = page_peel(&[(out, 1)], n, L).min(points.len());
     evaluate_each(coords, &points[..peel], workspace, &mut out[..peel * n])?;
     let (points, out) = (&points[peel..], &mut out[peel * n..]);
     // The kernel's scratch leaves the workspace while the one-point evaluations (of the lanes
     // handed back) use the rest of it.
-    let mut scratch = std::mem::take(&mut workspace.lanes);
+    let mut scratch = LaneScratch::<T, L>::take(workspace);
     scratch.resize(kernel.block_scratch_len(), Lanes::zero());
     let result = arch(K::AVX512).dispatch(Rows {
         kernel,
@@ -106,7 +154,7 @@ where
         scratch: &mut scratch,
         single: |i: usize, row: &mut [T]| coords.evaluate(&points[i], workspace, row),
     });
-    workspace.lanes = scratch;
+    workspace.put(scratch);
     let done = result?;
     evaluate_each(coords, &points[done..], workspace, &mut out[done * n..])
 }
@@ -118,7 +166,7 @@ where
 /// 16 bytes past a page boundary, where `vec!` puts a buffer this large, streamed out up to
 /// 20% slower than rows that start mid-page (measured in the README). The rows are the same
 /// either way: a point one at a time equals its lane in a block bit for bit.
-pub(crate) fn page_peel<T>(buffers: &[(&[T], usize)], n: usize) -> usize {
+pub(crate) fn page_peel<T>(buffers: &[(&[T], usize)], n: usize, lanes: usize) -> usize {
     const PAGE: usize = 4096;
     let row = |per: usize| {
         n.saturating_mul(per)
@@ -126,7 +174,7 @@ pub(crate) fn page_peel<T>(buffers: &[(&[T], usize)], n: usize) -> usize {
     };
     if buffers
         .iter()
-        .any(|&(_, per)| row(per) == 0 || !(LANES * row(per)).is_multiple_of(PAGE))
+        .any(|&(_, per)| row(per) == 0 || !(lanes * row(per)).is_multiple_of(PAGE))
     {
         return 0;
     }
@@ -192,7 +240,7 @@ where
     }
     // The first points one at a time where that puts the blocks' rows mid-page (the
     // gradients' weigh N times the values').
-    let peel = page_peel(&[(out, 1), (gradients, N)], n).min(points.len());
+    let peel = page_peel(&[(out, 1), (gradients, N)], n, LANES).min(points.len());
     gradients_each(
         coords,
         &points[..peel],
@@ -415,9 +463,9 @@ where
 /// The lanes a block kernel cannot take from the start: a point with a non-finite coordinate
 /// (the one-point path reports it), or a row that is not `n` long.
 #[inline(always)]
-pub(crate) fn unusable_lanes<T: Real, const N: usize>(
-    x: &[Point<T, N>; LANES],
-    rows: &[&mut [T]; LANES],
+pub(crate) fn unusable_lanes<T: Real, const N: usize, const L: usize>(
+    x: &[Point<T, N>; L],
+    rows: &[&mut [T]; L],
     n: usize,
 ) -> u32 {
     let mut mask = 0;
@@ -447,11 +495,11 @@ pub(crate) fn short_gradient_rows<T>(grads: &[&mut [T]; LANES], len: usize) -> u
 /// of the other lanes and of those where a coordinate is not finite. `scale` must be
 /// `value * (1 / W_i)` wherever `1 / W_i` is finite (those rows are written by [`scale_rows`]).
 #[inline(always)]
-pub(crate) fn write_rows<T: Real>(
-    mut rows: [&mut [T]; LANES],
-    acc: &[Lanes<T>],
-    total: Lanes<T>,
-    usable: LaneMask,
+pub(crate) fn write_rows<T: Real, const L: usize>(
+    mut rows: [&mut [T]; L],
+    acc: &[Lanes<T, L>],
+    total: Lanes<T, L>,
+    usable: LaneMask<L>,
     scale: impl Fn(T, T, T) -> T,
 ) -> u32 {
     let inv = Lanes(total.0.map(|t| T::one() / t));
@@ -479,30 +527,30 @@ pub(crate) fn write_rows<T: Real>(
 /// stores: interleaving the four rows' stores stalls on some sizes), `LANES` vertices at a time;
 /// `finite` sums zero exactly when every coordinate is finite.
 #[inline(always)]
-pub(crate) fn scale_rows<T: Real>(
-    rows: &mut [&mut [T]; LANES],
-    acc: &[Lanes<T>],
-    inv: Lanes<T>,
+pub(crate) fn scale_rows<T: Real, const L: usize>(
+    rows: &mut [&mut [T]; L],
+    acc: &[Lanes<T, L>],
+    inv: Lanes<T, L>,
     skip: u32,
 ) -> u32 {
     let n = acc.len();
-    let whole = n - n % LANES;
+    let whole = n - n % L;
     let mut bad = 0;
     for (i, row) in rows.iter_mut().enumerate() {
         if skip & (1 << i) != 0 || row.len() != n {
             continue;
         }
-        let inv_i = Lanes::splat(inv.0[i]);
-        let mut finite = Lanes::zero();
+        let inv_i = Lanes::<T, L>::splat(inv.0[i]);
+        let mut finite = Lanes::<T, L>::zero();
         let (body, rest) = row.split_at_mut(whole);
-        for (out, from) in body.chunks_exact_mut(LANES).zip(acc.chunks_exact(LANES)) {
+        for (out, from) in body.chunks_exact_mut(L).zip(acc.chunks_exact(L)) {
             let s = Lanes(std::array::from_fn(|j| from[j].0[i])) * inv_i;
             finite = finite + s.nan_unless_finite();
             out.copy_from_slice(&s.0);
         }
         for (j, (out, from)) in rest.iter_mut().zip(&acc[whole..]).enumerate() {
             *out = from.0[i] * inv_i.0[j];
-            finite.0[j] += Lanes::splat(*out).nan_unless_finite().0[j];
+            finite.0[j] += Lanes::<T, L>::splat(*out).nan_unless_finite().0[j];
         }
         if finite.0.iter().any(|f| *f != T::zero()) {
             bad |= 1 << i;
@@ -512,18 +560,18 @@ pub(crate) fn scale_rows<T: Real>(
 }
 
 /// [`run_blocks`] as an operation for `pulp`'s dispatch.
-struct Rows<'a, K, T: Real, const N: usize, F> {
+struct Rows<'a, K, T: Real, const N: usize, F, const L: usize> {
     kernel: &'a K,
     n: usize,
     points: &'a [Point<T, N>],
     out: &'a mut [T],
-    scratch: &'a mut [Lanes<T>],
+    scratch: &'a mut [Lanes<T, L>],
     single: F,
 }
 
-impl<K, T, const N: usize, F> pulp::WithSimd for Rows<'_, K, T, N, F>
+impl<K, T, const N: usize, F, const L: usize> pulp::WithSimd for Rows<'_, K, T, N, F, L>
 where
-    K: BlockKernel<T, N>,
+    K: BlockKernel<T, N, L>,
     T: Real,
     F: FnMut(usize, &mut [T]) -> Result<(), EvalError>,
 {
@@ -543,14 +591,11 @@ where
             return Ok(0);
         }
         let mut done = 0;
-        for (pts, rows) in points
-            .chunks_exact(LANES)
-            .zip(out.chunks_exact_mut(LANES * n))
-        {
+        for (pts, rows) in points.chunks_exact(L).zip(out.chunks_exact_mut(L * n)) {
             let mut split = rows.chunks_exact_mut(n);
             let block_rows = std::array::from_fn(|_| split.next().unwrap_or_default());
-            let x: [Point<T, N>; LANES] = std::array::from_fn(|i| pts[i]);
-            let redo = kernel.evaluate_block(&x, block_rows, scratch) & ALL_LANES;
+            let x: [Point<T, N>; L] = std::array::from_fn(|i| pts[i]);
+            let redo = kernel.evaluate_block(&x, block_rows, scratch) & all_lanes::<L>();
             if redo != 0 {
                 for (i, row) in rows.chunks_exact_mut(n).enumerate() {
                     if redo & (1 << i) != 0 {
@@ -558,7 +603,7 @@ where
                     }
                 }
             }
-            done += LANES;
+            done += L;
         }
         Ok(done)
     }
@@ -574,12 +619,12 @@ mod tests {
     /// Runs `kernel` on four ordinary points (off the boundary and the poles) and returns the
     /// lanes it hands back: none, or the block kernels would silently do nothing (and batches
     /// lose their speed, not their results).
-    fn handed_back<const N: usize>(
-        kernel: &impl BlockKernel<f64, N>,
+    fn handed_back<const N: usize, const L: usize>(
+        kernel: &impl BlockKernel<f64, N, L>,
         n: usize,
-        x: [Point<f64, N>; LANES],
+        x: [Point<f64, N>; L],
     ) -> u32 {
-        let mut rows = vec![0.0; LANES * n];
+        let mut rows = vec![0.0; L * n];
         let mut scratch = vec![Lanes::zero(); kernel.block_scratch_len()];
         let mut split = rows.chunks_exact_mut(n);
         let rows = std::array::from_fn(|_| split.next().unwrap());
@@ -638,15 +683,63 @@ mod tests {
         };
         let start = at(16);
         // 128 vertices: rows of 1 KiB, four to a page; two rows ahead start 2064 bytes in.
-        assert_eq!(page_peel(&[(start, 1)], 128), 2);
+        assert_eq!(page_peel(&[(start, 1)], 128, LANES), 2);
         // Rows of 2 KiB (the gradients of a 128-gon, or 256 vertices): one row ahead.
-        assert_eq!(page_peel(&[(start, 2)], 128), 1);
-        assert_eq!(page_peel(&[(start, 1)], 256), 1);
+        assert_eq!(page_peel(&[(start, 2)], 128, LANES), 1);
+        assert_eq!(page_peel(&[(start, 1)], 256, LANES), 1);
         // Values and gradients together: the gradients' rows mid-page (their weight is N).
-        assert_eq!(page_peel(&[(start, 1), (start, 2)], 128), 1);
+        assert_eq!(page_peel(&[(start, 1), (start, 2)], 128, LANES), 1);
         // Already mid-page; and blocks that are not whole pages (their start moves anyway).
-        assert_eq!(page_peel(&[(at(2064), 1)], 128), 0);
-        assert_eq!(page_peel(&[(start, 1)], 120), 0);
-        assert_eq!(page_peel(&[(start, 1)], 0), 0);
+        assert_eq!(page_peel(&[(at(2064), 1)], 128, LANES), 0);
+        assert_eq!(page_peel(&[(start, 1)], 120, LANES), 0);
+        assert_eq!(page_peel(&[(start, 1)], 0, LANES), 0);
+    }
+
+    /// The kernels of eight lanes (the closed polygons' family, Wachspress coordinates) give
+    /// every point's row bit for bit as one point at a time, whatever the CPU (`evaluate_rows`
+    /// takes them only where AVX-512 is there): inside, outside, on and next to edges, at and
+    /// next to vertices, far away, with a number of points that leaves a partial block.
+    #[test]
+    fn eight_lane_kernels_equal_one_point_at_a_time() {
+        use super::{run_blocks, WIDE};
+        use crate::coordinates::Workspace;
+        use crate::family::FastPath;
+        use crate::BarycentricCoordinates;
+        let mut points: Vec<Point<f64, 2>> = shapes::SplitMix64(7).points(203, -1.3, 1.3);
+        let polygon = shapes::regular_polygon::<f64>(13, 1.0);
+        for k in 0..13 {
+            let (p, q) = (polygon[k], polygon[(k + 1) % 13]);
+            points.push(p);
+            points.push(p * (1.0 + 1e-12));
+            points.push((p + q) * 0.5);
+            points.push((p + q) * (0.5 - 1e-15));
+        }
+        points.push(Point::from([1e200, -3e199]));
+        let check = |coords: &dyn BarycentricCoordinates<f64, 2>, rows: &[f64]| {
+            let mut ws = Workspace::new();
+            let mut row = vec![0.0; 13];
+            for (p, got) in points.iter().zip(rows.chunks_exact(13)) {
+                coords.evaluate(p, &mut ws, &mut row).unwrap();
+                let same = row.iter().zip(got).all(|(a, b)| a.to_bits() == b.to_bits());
+                assert!(same, "at {p:?}: {row:?} against {got:?}");
+            }
+        };
+        let mut rows = vec![0.0; points.len() * 13];
+        let ring = YanSchaefer::standard(ControlShape::polygon(polygon.clone()).unwrap()).unwrap();
+        let FastPath::Ring(kernel) = ring.fast_path() else {
+            panic!("a regular polygon takes the ring path");
+        };
+        // Ordinary points inside are taken (or the kernels would silently do nothing).
+        let inside: [Point<f64, 2>; WIDE] =
+            std::array::from_fn(|i| Point::from([0.1 * i as f64 - 0.3, 0.2 - 0.05 * i as f64]));
+        assert_eq!(handed_back(kernel, 13, inside), 0);
+        let wachspress = crate::FloaterHormannKos::new(polygon.clone(), 0.0).unwrap();
+        assert_eq!(handed_back(&wachspress, 13, inside), 0);
+        let mut ws = Workspace::new();
+        run_blocks::<f64, 2, _, _, WIDE>(&ring, kernel, &points, &mut ws, &mut rows).unwrap();
+        check(&ring, &rows);
+        run_blocks::<f64, 2, _, _, WIDE>(&wachspress, &wachspress, &points, &mut ws, &mut rows)
+            .unwrap();
+        check(&wachspress, &rows);
     }
 }

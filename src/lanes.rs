@@ -13,23 +13,27 @@ use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 /// Points per block.
 pub(crate) const LANES: usize = 4;
 
+/// Points per block of the kernels that take eight (with AVX-512, one 512-bit register of
+/// `f64`; see [`crate::kernel::arch`]).
+pub(crate) const WIDE: usize = 8;
+
 /// The bit mask with every lane set (bit `i` for lane `i`).
 pub(crate) const ALL_LANES: u32 = (1 << LANES) - 1;
 
 /// One value per lane; the element-wise operations below compile to SIMD instructions.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Lanes<T>(pub(crate) [T; LANES]);
+pub(crate) struct Lanes<T, const L: usize = LANES>(pub(crate) [T; L]);
 
 /// One `bool` per lane: the outcome of comparing [`Lanes`]. Each lane is all ones (true) or
 /// all zeros (false), the form of a SIMD comparison's result, so that masks combined across a
 /// loop stay in vector registers.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct LaneMask([u64; LANES]);
+pub(crate) struct LaneMask<const L: usize = LANES>([u64; L]);
 
-impl LaneMask {
+impl<const L: usize> LaneMask<L> {
     /// The mask with `set[i]` in lane `i`.
     #[inline(always)]
-    pub(crate) fn new(set: [bool; LANES]) -> Self {
+    pub(crate) fn new(set: [bool; L]) -> Self {
         Self(std::array::from_fn(|i| if set[i] { u64::MAX } else { 0 }))
     }
 
@@ -50,7 +54,7 @@ impl LaneMask {
     }
 }
 
-impl LaneMask {
+impl<const L: usize> LaneMask<L> {
     /// The mask of the lanes whose bits are set in `bits`.
     #[inline(always)]
     pub(crate) fn from_bits(bits: u32) -> Self {
@@ -58,7 +62,7 @@ impl LaneMask {
     }
 }
 
-impl BitOr for LaneMask {
+impl<const L: usize> BitOr for LaneMask<L> {
     type Output = Self;
     #[inline(always)]
     fn bitor(self, other: Self) -> Self {
@@ -66,7 +70,7 @@ impl BitOr for LaneMask {
     }
 }
 
-impl BitAnd for LaneMask {
+impl<const L: usize> BitAnd for LaneMask<L> {
     type Output = Self;
     #[inline(always)]
     fn bitand(self, other: Self) -> Self {
@@ -74,7 +78,7 @@ impl BitAnd for LaneMask {
     }
 }
 
-impl Not for LaneMask {
+impl<const L: usize> Not for LaneMask<L> {
     type Output = Self;
     #[inline(always)]
     fn not(self) -> Self {
@@ -82,10 +86,10 @@ impl Not for LaneMask {
     }
 }
 
-impl Mask for LaneMask {
+impl<const L: usize> Mask for LaneMask<L> {
     #[inline(always)]
     fn splat(value: bool) -> Self {
-        Self::new([value; LANES])
+        Self::new([value; L])
     }
     #[inline(always)]
     fn any(self) -> bool {
@@ -93,7 +97,7 @@ impl Mask for LaneMask {
     }
 }
 
-impl<T: Real> Lanes<T> {
+impl<T: Real, const L: usize> Lanes<T, L> {
     /// `f` applied to every lane. (By index, not with `array::map`, whose `try_map` the
     /// compiler does not always inline: a call out of a kernel runs without its instruction set
     /// and costs a `vzeroupper` and a stall each time.)
@@ -110,7 +114,7 @@ impl<T: Real> Lanes<T> {
 
     /// Lane by lane: `test(self, other)`.
     #[inline(always)]
-    fn compare(self, other: Self, test: impl Fn(T, T) -> bool) -> LaneMask {
+    fn compare(self, other: Self, test: impl Fn(T, T) -> bool) -> LaneMask<L> {
         LaneMask::new(std::array::from_fn(|i| test(self.0[i], other.0[i])))
     }
 
@@ -125,7 +129,7 @@ impl<T: Real> Lanes<T> {
 
 macro_rules! lanewise {
     ($trait:ident, $method:ident, $op:tt) => {
-        impl<T: Real> $trait for Lanes<T> {
+        impl<T: Real, const L: usize> $trait for Lanes<T, L> {
             type Output = Self;
             #[inline(always)]
             fn $method(self, other: Self) -> Self {
@@ -139,7 +143,7 @@ lanewise!(Sub, sub, -);
 lanewise!(Mul, mul, *);
 lanewise!(Div, div, /);
 
-impl<T: Real> Neg for Lanes<T> {
+impl<T: Real, const L: usize> Neg for Lanes<T, L> {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
@@ -147,13 +151,13 @@ impl<T: Real> Neg for Lanes<T> {
     }
 }
 
-impl<T: Real> Num for Lanes<T> {
+impl<T: Real, const L: usize> Num for Lanes<T, L> {
     type Scalar = T;
-    type Mask = LaneMask;
+    type Mask = LaneMask<L>;
 
     #[inline(always)]
     fn splat(x: T) -> Self {
-        Self([x; LANES])
+        Self([x; L])
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
@@ -204,31 +208,31 @@ impl<T: Real> Num for Lanes<T> {
         self.map(<T as Num>::exp_m1)
     }
     #[inline(always)]
-    fn gt(self, other: Self) -> LaneMask {
+    fn gt(self, other: Self) -> LaneMask<L> {
         self.compare(other, |a, b| a > b)
     }
     #[inline(always)]
-    fn ge(self, other: Self) -> LaneMask {
+    fn ge(self, other: Self) -> LaneMask<L> {
         self.compare(other, |a, b| a >= b)
     }
     #[inline(always)]
-    fn lt(self, other: Self) -> LaneMask {
+    fn lt(self, other: Self) -> LaneMask<L> {
         self.compare(other, |a, b| a < b)
     }
     #[inline(always)]
-    fn le(self, other: Self) -> LaneMask {
+    fn le(self, other: Self) -> LaneMask<L> {
         self.compare(other, |a, b| a <= b)
     }
     #[inline(always)]
-    fn eq(self, other: Self) -> LaneMask {
+    fn eq(self, other: Self) -> LaneMask<L> {
         self.compare(other, |a, b| a == b)
     }
     #[inline(always)]
-    fn is_finite(self) -> LaneMask {
+    fn is_finite(self) -> LaneMask<L> {
         LaneMask::new(std::array::from_fn(|i| <T as Num>::is_finite(self.0[i])))
     }
     #[inline(always)]
-    fn select(mask: LaneMask, a: Self, b: Self) -> Self {
+    fn select(mask: LaneMask<L>, a: Self, b: Self) -> Self {
         Self(std::array::from_fn(|i| {
             if mask.lane(i) {
                 a.0[i]

@@ -7,7 +7,7 @@ use super::{
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
 use crate::kernel::{self, run_blocks, run_gradient_blocks, BlockKernel};
-use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
+use crate::lanes::{LaneMask, Lanes, LANES, WIDE};
 use crate::located::Location;
 use crate::num::{reciprocals, Num, ProductRange};
 use crate::power::Power;
@@ -851,14 +851,19 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
     }
 
     /// The coordinates at many points, equal bit for bit to [`evaluate`](Self::evaluate) at
-    /// each, evaluated four at a time.
+    /// each, evaluated four at a time (Wachspress coordinates eight at a time: 7 to 18% faster
+    /// than four with AVX-512, whose 512-bit divisions take as long as 256-bit ones).
     fn evaluate_rows(
         &self,
         points: &[Point<T, 2>],
         workspace: &mut Workspace<T, 2>,
         out: &mut [T],
     ) -> Result<(), EvalError> {
-        run_blocks(self, self, points, workspace, out)
+        if matches!(self.power, Power::Zero) && kernel::wide_lanes_pay() {
+            run_blocks::<T, 2, Self, Self, WIDE>(self, self, points, workspace, out)
+        } else {
+            run_blocks::<T, 2, Self, Self, LANES>(self, self, points, workspace, out)
+        }
     }
 
     /// The coordinates and their gradients at many points, equal bit for bit to
@@ -911,7 +916,14 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
 /// [`FloaterHormannKos::evaluate`] for [`LANES`] points at once, through the same sweeps;
 /// lanes with an area of unusual size (near an edge's line: possibly on the boundary or at a
 /// pole), far away, or not finite, are handed back.
-impl<T: Real> BlockKernel<T, 2> for FloaterHormannKos<T> {
+/// Four points at a time for discrete harmonic coordinates and the other `alpha` (their sweeps
+/// keep more values live than AVX2's registers hold at eight), eight for Wachspress
+/// coordinates (see [`FloaterHormannKos::evaluate_rows`]).
+impl<T: Real, const L: usize> BlockKernel<T, 2, L> for FloaterHormannKos<T> {
+    /// (Wachspress coordinates, eight lanes at a time, with AVX-512; see
+    /// [`kernel::arch`].)
+    const AVX512: bool = L == WIDE;
+
     fn block_scratch_len(&self) -> usize {
         5 * self.vertices.len()
     }
@@ -919,14 +931,14 @@ impl<T: Real> BlockKernel<T, 2> for FloaterHormannKos<T> {
     #[inline(always)]
     fn evaluate_block(
         &self,
-        x: &[Point<T, 2>; LANES],
-        rows: [&mut [T]; LANES],
-        scratch: &mut [Lanes<T>],
+        x: &[Point<T, 2>; L],
+        rows: [&mut [T]; L],
+        scratch: &mut [Lanes<T, L>],
     ) -> u32 {
         let n = self.vertices.len();
         let redo = kernel::unusable_lanes(x, &rows, n);
         if redo != 0 || scratch.len() != 5 * n {
-            return ALL_LANES;
+            return kernel::all_lanes::<L>();
         }
         let (pass, w) = scratch.split_at_mut(4 * n);
         let mut f = FirstPass::split(pass, n);

@@ -308,7 +308,7 @@ impl<T: Real> GradientKernel<T, 2> for FloaterHormannKos<T> {
     }
 
     fn value_scratch_len(&self) -> usize {
-        self.block_scratch_len()
+        BlockKernel::<T, 2, LANES>::block_scratch_len(self)
     }
 
     #[inline(always)]

@@ -21,7 +21,7 @@ pub(crate) use ring::Ring;
 use self::formulas::{
     corner, offset, segment, CornerData, Offset, SegmentForm, Values, WithCornerWeight,
 };
-use crate::lanes::{Lanes, LANES};
+use crate::lanes::Lanes;
 use crate::located::{unit_coordinates, Location};
 use crate::num::{Mask, Num};
 use crate::tolerance;
@@ -63,10 +63,10 @@ impl<T: Real> PlanarParams<T> {
     /// The points of a block scaled to unit size, and the lanes (a bit mask) beyond the fast
     /// paths' reach, as [`Self::scaled`] decides for one point.
     #[inline(always)]
-    pub(crate) fn scaled_lanes<const N: usize>(
+    pub(crate) fn scaled_lanes<const N: usize, const L: usize>(
         &self,
-        x: &[Point<T, N>; LANES],
-    ) -> (Lanes<T>, Lanes<T>, u32) {
+        x: &[Point<T, N>; L],
+    ) -> (Lanes<T, L>, Lanes<T, L>, u32) {
         let xs = Lanes(x.map(|p| p[0] * self.inv_scale));
         let ys = Lanes(x.map(|p| p[1] * self.inv_scale));
         let reach = Lanes::splat(self.reach);

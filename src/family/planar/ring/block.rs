@@ -1,7 +1,7 @@
-//! The closed-polygon kernel for [`LANES`] points at once: one fused pass over the vertices.
+//! The closed-polygon kernel for `L` points at once (four, or eight with AVX-512): one fused pass over the vertices.
 //!
 //! [`Ring::evaluate`](super::Ring) runs one point through several vectorized passes over
-//! per-vertex arrays; this kernel loads each vertex's data once and applies it to `LANES`
+//! per-vertex arrays; this kernel loads each vertex's data once and applies it to `L`
 //! points held side by side (the lanes of one SIMD register after vectorization), and every
 //! intermediate value — vertex distances, `1 / d` and `A2` of the segment, the corner weight and
 //! its three contributions — lives in registers, carried from one vertex to the next. Nothing is
@@ -11,13 +11,16 @@
 use super::super::formulas::{corner, CornerTerms, CornerWeight, Offset, WithCornerWeight};
 use super::{sum_in_fours, Ring, View};
 use crate::kernel::{self, BlockKernel};
-use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES};
+use crate::lanes::{LaneMask, Lanes, WIDE};
 use crate::num::{Mask, Num};
 use crate::{Point, Real};
 
-/// The closed-polygon kernel for [`LANES`] points at once; lanes on a segment, whose weights
+/// The closed-polygon kernel for `L` points at once; lanes on a segment, whose weights
 /// leave the safe range, or not finite, are handed back.
-impl<T: Real, const N: usize> BlockKernel<T, N> for Ring<T> {
+impl<T: Real, const N: usize, const L: usize> BlockKernel<T, N, L> for Ring<T> {
+    /// (Eight lanes with AVX-512, see [`kernel::arch`]; four with AVX2.)
+    const AVX512: bool = L == WIDE;
+
     fn block_scratch_len(&self) -> usize {
         2 * self.n
     }
@@ -25,12 +28,12 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for Ring<T> {
     #[inline(always)]
     fn evaluate_block(
         &self,
-        p: &[Point<T, N>; LANES],
-        rows: [&mut [T]; LANES],
-        scratch: &mut [Lanes<T>],
+        p: &[Point<T, N>; L],
+        rows: [&mut [T]; L],
+        scratch: &mut [Lanes<T, L>],
     ) -> u32 {
         if N != 2 {
-            return ALL_LANES;
+            return kernel::all_lanes::<L>();
         }
         self.params.weight.dispatch(Block {
             ring: self,
@@ -43,29 +46,29 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for Ring<T> {
 }
 
 /// The block kernel with its corner weight known at compile time.
-struct Block<'a, T> {
+struct Block<'a, T, const L: usize> {
     ring: &'a Ring<T>,
-    x: [T; LANES],
-    y: [T; LANES],
-    rows: [&'a mut [T]; LANES],
-    scratch: &'a mut [Lanes<T>],
+    x: [T; L],
+    y: [T; L],
+    rows: [&'a mut [T]; L],
+    scratch: &'a mut [Lanes<T, L>],
 }
 
 /// The fused pass of the block kernel: the ring's arrays, the lanes' points, the weight, and
 /// the lanes found on a segment so far.
-struct Pass<'a, T: Real> {
+struct Pass<'a, T: Real, const L: usize> {
     v: View<'a, T>,
-    xs: Lanes<T>,
-    ys: Lanes<T>,
+    xs: Lanes<T, L>,
+    ys: Lanes<T, L>,
     weight: CornerWeight<T>,
     tau: T,
-    on: LaneMask,
+    on: LaneMask<L>,
 }
 
-impl<T: Real> Pass<'_, T> {
+impl<T: Real, const L: usize> Pass<'_, T, L> {
     /// `X - P_k`.
     #[inline(always)]
-    fn offset(&self, k: usize) -> Offset<Lanes<T>> {
+    fn offset(&self, k: usize) -> Offset<Lanes<T, L>> {
         self.v.offset(self.xs, self.ys, k)
     }
 
@@ -75,9 +78,9 @@ impl<T: Real> Pass<'_, T> {
     fn segment(
         &mut self,
         k: usize,
-        s: Offset<Lanes<T>>,
-        t: Offset<Lanes<T>>,
-    ) -> (Lanes<T>, Lanes<T>) {
+        s: Offset<Lanes<T, L>>,
+        t: Offset<Lanes<T, L>>,
+    ) -> (Lanes<T, L>, Lanes<T, L>) {
         let terms = self.v.segment(k, s, t);
         self.on = self.on | terms.on(self.tau);
         (terms.inv_d(), terms.a2)
@@ -88,11 +91,11 @@ impl<T: Real> Pass<'_, T> {
     fn corner(
         &self,
         k: usize,
-        (d_prev, a_prev): (Lanes<T>, Lanes<T>),
-        (d_next, a_next): (Lanes<T>, Lanes<T>),
-        a: Offset<Lanes<T>>,
-        r: Lanes<T>,
-    ) -> CornerTerms<Lanes<T>> {
+        (d_prev, a_prev): (Lanes<T, L>, Lanes<T, L>),
+        (d_next, a_next): (Lanes<T, L>, Lanes<T, L>),
+        a: Offset<Lanes<T, L>>,
+        r: Lanes<T, L>,
+    ) -> CornerTerms<Lanes<T, L>> {
         let w = self.weight.apply(d_prev, d_next, r);
         corner(&self.v.corner(k), w, a_prev, a_next, a)
     }
@@ -100,7 +103,7 @@ impl<T: Real> Pass<'_, T> {
     /// The fused pass over every corner: the unnormalized coordinate of every vertex into
     /// `acc` and every corner's term of `W` into `to_w`.
     #[inline(always)]
-    fn sweep(&mut self, acc: &mut [Lanes<T>], to_w: &mut [Lanes<T>]) {
+    fn sweep(&mut self, acc: &mut [Lanes<T, L>], to_w: &mut [Lanes<T, L>]) {
         let n = self.v.len();
         // Corner 0 (segments n - 1 and 0) and corner 1.
         let first = self.offset(0);
@@ -148,13 +151,13 @@ impl<T: Real> Pass<'_, T> {
     #[inline(always)]
     fn step(
         &self,
-        s: Carry<T>,
+        s: Carry<T, L>,
         k: usize,
-        ahead: Offset<Lanes<T>>,
-        seg: (Lanes<T>, Lanes<T>),
-        acc: &mut [Lanes<T>],
-        to_w: &mut [Lanes<T>],
-    ) -> Carry<T> {
+        ahead: Offset<Lanes<T, L>>,
+        seg: (Lanes<T, L>, Lanes<T, L>),
+        acc: &mut [Lanes<T, L>],
+        to_w: &mut [Lanes<T, L>],
+    ) -> Carry<T, L> {
         let c = self.corner(k, s.seg_prev, seg, s.behind, s.here.r);
         to_w[k] = c.to_w;
         acc[k - 1] = c.to_a + s.to_next_2back + s.to_self_1back;
@@ -171,20 +174,20 @@ impl<T: Real> Pass<'_, T> {
 
 /// What the fused pass carries from one corner to the next.
 #[derive(Clone, Copy)]
-struct Carry<T> {
+struct Carry<T, const L: usize> {
     /// `X - P_{k-1}` and `X - P_k`.
-    behind: Offset<Lanes<T>>,
-    here: Offset<Lanes<T>>,
+    behind: Offset<Lanes<T, L>>,
+    here: Offset<Lanes<T, L>>,
     /// Segment `k - 1`: `(1 / d, A2)`.
-    seg_prev: (Lanes<T>, Lanes<T>),
+    seg_prev: (Lanes<T, L>, Lanes<T, L>),
     /// Corner `k - 2`'s contribution to `P_{k-1}`, corner `k - 1`'s to `P_k` and to
     /// `P_{k-1}`.
-    to_next_2back: Lanes<T>,
-    to_next_1back: Lanes<T>,
-    to_self_1back: Lanes<T>,
+    to_next_2back: Lanes<T, L>,
+    to_next_1back: Lanes<T, L>,
+    to_self_1back: Lanes<T, L>,
 }
 
-impl<T: Real> WithCornerWeight<T> for Block<'_, T> {
+impl<T: Real, const L: usize> WithCornerWeight<T> for Block<'_, T, L> {
     type Output = u32;
 
     #[inline(always)]
@@ -205,8 +208,8 @@ impl<T: Real> WithCornerWeight<T> for Block<'_, T> {
                 redo |= 1 << i;
             }
         }
-        if redo == ALL_LANES || n < 3 || scratch.len() != 2 * n {
-            return ALL_LANES;
+        if redo == kernel::all_lanes::<L>() || n < 3 || scratch.len() != 2 * n {
+            return kernel::all_lanes::<L>();
         }
         let (acc, to_w) = scratch.split_at_mut(n);
         let mut pass = Pass {
@@ -224,7 +227,7 @@ impl<T: Real> WithCornerWeight<T> for Block<'_, T> {
         let total = sum_in_fours(to_w);
         redo |= on.bits();
         let mut inv = Lanes::zero();
-        for i in 0..LANES {
+        for i in 0..L {
             let total = total.0[i];
             if !total.is_finite() || total <= ring.params.tiny {
                 redo |= 1 << i;
