@@ -159,7 +159,7 @@ where
     evaluate_each(coords, &points[done..], workspace, &mut out[done * n..])
 }
 
-/// How many points (fewer than [`LANES`]) to evaluate one at a time before the blocks, so that
+/// How many points (fewer than `lanes`, a block's) to evaluate one at a time before the blocks, so that
 /// each block's rows start as far from a page boundary as they can: only where a block's rows
 /// in every buffer (`(buffer, values per vertex)`) are whole pages, so that every block starts
 /// at the same place in a page (a closed 128-gon in f64: four rows of 1 KiB). Rows that start
@@ -187,7 +187,7 @@ pub(crate) fn page_peel<T>(buffers: &[(&[T], usize)], n: usize, lanes: usize) ->
             })
             .sum()
     };
-    (0..LANES).min_by_key(|&k| distance(k)).unwrap_or(0)
+    (0..lanes).min_by_key(|&k| distance(k)).unwrap_or(0)
 }
 
 /// A kernel that evaluates the coordinates and their gradients at [`LANES`] points at once.
