@@ -84,11 +84,11 @@ impl<T: Real, const N: usize> LaneScratch<T, WIDE> for Workspace<T, N> {
 /// The instruction set a kernel is compiled for, detected at run time: AVX2 (`pulp`'s V3) where
 /// the CPU has it, and with `avx512` AVX-512 (V4: the same four lanes, with 32 vector
 /// registers instead of 16) where it has that. On an AVX-512 machine (the README's), the
-/// generic value kernel of the family (3D and up) runs 12 to 16% faster with it, and the closed
-/// polygons' gradient kernel 8 to 13%; the 2D value kernels ran 3 to 30% slower, the generic
-/// gradient kernel 20 to 30% slower (the compiler merged its duals' four-lane arrays into
-/// 512-bit vectors, with permutations between them), and the other 2D gradient kernels
-/// (`MeanValue2d`, Floater–Hormann–Kós, open 2D shapes) 0 to 25% slower, so they stay with
+/// generic value kernel of the family (3D and up) runs 12 to 16% faster with it, the closed
+/// polygons' gradient kernel 8 to 13% and `MeanValue2d`'s 4 to 12%; the 2D value kernels ran 3
+/// to 30% slower, the generic gradient kernel 20 to 30% slower (the compiler merged its duals'
+/// four-lane arrays into 512-bit vectors, with permutations between them), and the gradient
+/// kernels of Floater–Hormann–Kós and of open 2D shapes 5 to 25% slower, so they stay with
 /// AVX2. The results are the same bit for bit: every
 /// operation is an IEEE operation, rounded the same at any width.
 pub(crate) fn arch(avx512: bool) -> pulp::Arch {

@@ -227,6 +227,10 @@ impl<T: Real> MeanValue2d<T> {
 /// quotient rule of the one-point path; lanes the value kernel hands back, within
 /// [`pull_distance`] of a vertex, on an edge or out of range are handed back.
 impl<T: Real> GradientKernel<T, 2> for MeanValue2d<T> {
+    /// AVX-512 where the CPU has it, unlike its value kernel: 4 to 12% faster on the README's
+    /// 128-gon (see [`crate::kernel::arch`]).
+    const AVX512: bool = true;
+
     fn gradient_scratch_len(&self) -> usize {
         4 * self.vertices.len()
     }
