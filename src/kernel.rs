@@ -82,11 +82,12 @@ impl<T: Real, const N: usize> LaneScratch<T, WIDE> for Workspace<T, N> {
 }
 
 /// The instruction set a kernel is compiled for, detected at run time: AVX2 (`pulp`'s V3) where
-/// the CPU has it, and with `avx512` AVX-512 (V4: the same four lanes, with 32 vector
-/// registers instead of 16) where it has that. On an AVX-512 machine (the README's), the
-/// generic value kernel of the family (3D and up) runs 12 to 16% faster with it, the closed
-/// polygons' gradient kernel 8 to 13% and `MeanValue2d`'s 4 to 12%; the 2D value kernels ran 3
-/// to 30% slower, the generic gradient kernel 20 to 30% slower (the compiler merged its duals'
+/// the CPU has it, and with `avx512` AVX-512 (V4: 32 vector registers instead of 16, and
+/// 512-bit vectors for the kernels of [`WIDE`] lanes) where it has that. On an AVX-512 machine
+/// (the README's), the generic value kernel of the family (3D and up) runs 12 to 16% faster
+/// with it (four lanes), the closed polygons' gradient kernel 8 to 13% and `MeanValue2d`'s 4 to
+/// 12%, and the value kernels of closed polygons and of Wachspress coordinates take eight lanes
+/// with it ([`wide_lanes_pay`]); the other 2D value kernels ran 3 to 30% slower, the generic gradient kernel 20 to 30% slower (the compiler merged its duals'
 /// four-lane arrays into 512-bit vectors, with permutations between them), and the gradient
 /// kernels of Floater–Hormann–Kós and of open 2D shapes 5 to 25% slower, so they stay with
 /// AVX2. The results are the same bit for bit: every
@@ -102,11 +103,16 @@ pub(crate) fn arch(avx512: bool) -> pulp::Arch {
     arch
 }
 
-/// Whether blocks of [`WIDE`] lanes pay here: where the CPU has AVX-512 (one 512-bit register
-/// holds eight `f64`, and its square roots and divisions take as long as AVX2's of four; on
-/// the README's AMD machine 0.29 against 0.56 ns per square root, 0.15 against 0.29 per
-/// division). With AVX2 alone eight lanes would take two registers each.
-pub(crate) fn wide_lanes_pay() -> bool {
+/// Whether blocks of [`WIDE`] lanes of `T` pay here: for `f64` where the CPU has AVX-512 (one
+/// 512-bit register holds eight, and its square roots and divisions take as long as AVX2's of
+/// four; on the README's AMD machine 0.29 against 0.56 ns per square root, 0.15 against 0.29
+/// per division). With AVX2 alone eight lanes would take two registers each; eight `f32` fill
+/// 256 bits only, as four `f64` do, and that width with AVX-512 was slower (not measured for
+/// `f32` itself), so `f32` keeps four.
+pub(crate) fn wide_lanes_pay<T>() -> bool {
+    if std::mem::size_of::<T>() != 8 {
+        return false;
+    }
     #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
     {
         matches!(pulp::Arch::new(), pulp::Arch::V4(_))
@@ -117,10 +123,11 @@ pub(crate) fn wide_lanes_pay() -> bool {
     }
 }
 
-/// [`BarycentricCoordinates::evaluate_rows`] for `coords` with a block kernel: four points at a
-/// time through `kernel`, with the SIMD instructions [`arch`] picks for it (AVX2 where available,
-/// AVX-512 for a kernel whose `AVX512` is set, detected at run time by `pulp`), and the lanes the kernel hands back and the last
-/// `points.len() % LANES` points through `coords.evaluate`.
+/// [`BarycentricCoordinates::evaluate_rows`] for `coords` with a block kernel: `L` points at a
+/// time through `kernel`, with the SIMD instructions [`arch`] picks for it (AVX2 where
+/// available, AVX-512 for a kernel whose `AVX512` is set, detected at run time by `pulp`), and
+/// the lanes the kernel hands back and the last `points.len() % L` points through
+/// `coords.evaluate`.
 pub(crate) fn run_blocks<T, const N: usize, C, K, const L: usize>(
     coords: &C,
     kernel: &K,
@@ -502,7 +509,7 @@ pub(crate) fn write_rows<T: Real, const L: usize>(
     usable: LaneMask<L>,
     scale: impl Fn(T, T, T) -> T,
 ) -> u32 {
-    let inv = Lanes(total.0.map(|t| T::one() / t));
+    let inv = Lanes(std::array::from_fn(|i| T::one() / total.0[i]));
     let fast = usable & inv.is_finite();
     let mut redo = (!usable).bits() | scale_rows(&mut rows, acc, inv, (!fast).bits());
     for (i, row) in rows.into_iter().enumerate() {
@@ -524,7 +531,7 @@ pub(crate) fn write_rows<T: Real, const L: usize>(
 
 /// Row `i` = lane `i` of `acc` times `inv[i]`, for every lane not in `skip`; the lanes where a
 /// coordinate is not finite. The rows are written one after the other (a single stream of
-/// stores: interleaving the four rows' stores stalls on some sizes), `LANES` vertices at a time;
+/// stores: interleaving the rows' stores stalls on some sizes), `L` vertices at a time;
 /// `finite` sums zero exactly when every coordinate is finite.
 #[inline(always)]
 pub(crate) fn scale_rows<T: Real, const L: usize>(
@@ -672,7 +679,7 @@ mod tests {
     /// whole pages, and nowhere else.
     #[test]
     fn page_peel_puts_whole_page_blocks_mid_page() {
-        use super::page_peel;
+        use super::{page_peel, WIDE};
         let big = vec![0.0f64; 1 << 16];
         // A slice that starts 16 bytes into a page (as `vec!` puts large buffers).
         let at = |offset: usize| {
@@ -693,6 +700,10 @@ mod tests {
         assert_eq!(page_peel(&[(at(2064), 1)], 128, LANES), 0);
         assert_eq!(page_peel(&[(start, 1)], 120, LANES), 0);
         assert_eq!(page_peel(&[(start, 1)], 0, LANES), 0);
+        // Blocks of eight: a 64-gon's rows of 512 bytes are whole pages too, four rows ahead.
+        assert_eq!(page_peel(&[(start, 1)], 64, WIDE), 4);
+        assert_eq!(page_peel(&[(start, 1)], 64, LANES), 0);
+        assert_eq!(page_peel(&[(start, 1)], 128, WIDE), 2);
     }
 
     /// The kernels of eight lanes (the closed polygons' family, Wachspress coordinates) give
@@ -705,7 +716,8 @@ mod tests {
         use crate::coordinates::Workspace;
         use crate::family::FastPath;
         use crate::BarycentricCoordinates;
-        let mut points: Vec<Point<f64, 2>> = shapes::SplitMix64(7).points(203, -1.3, 1.3);
+        // 205 + 13 * 4 + 1 = 258 points: 32 blocks of eight and two points left.
+        let mut points: Vec<Point<f64, 2>> = shapes::SplitMix64(7).points(205, -1.3, 1.3);
         let polygon = shapes::regular_polygon::<f64>(13, 1.0);
         for k in 0..13 {
             let (p, q) = (polygon[k], polygon[(k + 1) % 13]);
@@ -724,7 +736,7 @@ mod tests {
                 assert!(same, "at {p:?}: {row:?} against {got:?}");
             }
         };
-        let mut rows = vec![0.0; points.len() * 13];
+        let mut rows = vec![f64::NAN; points.len() * 13];
         let ring = YanSchaefer::standard(ControlShape::polygon(polygon.clone()).unwrap()).unwrap();
         let FastPath::Ring(kernel) = ring.fast_path() else {
             panic!("a regular polygon takes the ring path");
@@ -738,6 +750,7 @@ mod tests {
         let mut ws = Workspace::new();
         run_blocks::<f64, 2, _, _, WIDE>(&ring, kernel, &points, &mut ws, &mut rows).unwrap();
         check(&ring, &rows);
+        rows.fill(f64::NAN);
         run_blocks::<f64, 2, _, _, WIDE>(&wachspress, &wachspress, &points, &mut ws, &mut rows)
             .unwrap();
         check(&wachspress, &rows);

@@ -1,5 +1,6 @@
 //! Several query points side by side: [`Lanes`] holds one value per point and is a [`Num`], so
-//! every formula written over [`Num`] evaluates four points at once. Its element-wise operations
+//! every formula written over [`Num`] evaluates four points at once (or [`WIDE`], eight, for the
+//! kernels that take them). Its element-wise operations
 //! compile to SIMD instructions (AVX2 where the CPU has it: the kernels that use it run under
 //! `pulp`'s run-time dispatch, see [`crate::kernel`]).
 //!

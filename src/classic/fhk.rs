@@ -851,15 +851,16 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
     }
 
     /// The coordinates at many points, equal bit for bit to [`evaluate`](Self::evaluate) at
-    /// each, evaluated four at a time (Wachspress coordinates eight at a time: 7 to 18% faster
-    /// than four with AVX-512, whose 512-bit divisions take as long as 256-bit ones).
+    /// each, evaluated four at a time (Wachspress coordinates eight at a time where the CPU has
+    /// AVX-512, whose 512-bit divisions take as long as 256-bit ones: 7 to 27% faster than four,
+    /// see the README).
     fn evaluate_rows(
         &self,
         points: &[Point<T, 2>],
         workspace: &mut Workspace<T, 2>,
         out: &mut [T],
     ) -> Result<(), EvalError> {
-        if matches!(self.power, Power::Zero) && kernel::wide_lanes_pay() {
+        if matches!(self.power, Power::Zero) && kernel::wide_lanes_pay::<T>() {
             run_blocks::<T, 2, Self, Self, WIDE>(self, self, points, workspace, out)
         } else {
             run_blocks::<T, 2, Self, Self, LANES>(self, self, points, workspace, out)
@@ -913,12 +914,12 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
     }
 }
 
-/// [`FloaterHormannKos::evaluate`] for [`LANES`] points at once, through the same sweeps;
+/// [`FloaterHormannKos::evaluate`] for `L` points at once, through the same sweeps;
 /// lanes with an area of unusual size (near an edge's line: possibly on the boundary or at a
 /// pole), far away, or not finite, are handed back.
-/// Four points at a time for discrete harmonic coordinates and the other `alpha` (their sweeps
-/// keep more values live than AVX2's registers hold at eight), eight for Wachspress
-/// coordinates (see [`FloaterHormannKos::evaluate_rows`]).
+/// Four points at a time for discrete harmonic coordinates and the other `alpha` (at eight
+/// their sweeps keep more values live than the registers hold, and were slower), eight for
+/// Wachspress coordinates (see [`FloaterHormannKos::evaluate_rows`]).
 impl<T: Real, const L: usize> BlockKernel<T, 2, L> for FloaterHormannKos<T> {
     /// (Wachspress coordinates, eight lanes at a time, with AVX-512; see
     /// [`kernel::arch`].)
@@ -942,8 +943,8 @@ impl<T: Real, const L: usize> BlockKernel<T, 2, L> for FloaterHormannKos<T> {
         }
         let (pass, w) = scratch.split_at_mut(4 * n);
         let mut f = FirstPass::split(pass, n);
-        let xs = Lanes(x.map(|p| p[0] * self.inv_scale));
-        let ys = Lanes(x.map(|p| p[1] * self.inv_scale));
+        let xs = Lanes(std::array::from_fn(|i| x[i][0] * self.inv_scale));
+        let ys = Lanes(std::array::from_fn(|i| x[i][1] * self.inv_scale));
         let (unusual, total) = self.first_and_weights((xs, ys), &mut f, w);
         let redo = unusual.bits();
         // Normalize, as `normalize` does.

@@ -311,8 +311,9 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
         out: &mut [T],
     ) -> Result<(), EvalError> {
         match &self.fast_path {
-            // (Eight points at a time where the CPU has AVX-512: 5 to 9% faster.)
-            FastPath::Ring(ring) if ring.block_pays() && kernel::wide_lanes_pay() => {
+            // (Eight points at a time where the CPU has AVX-512: up to 12% faster, see the
+            // README.)
+            FastPath::Ring(ring) if ring.block_pays() && kernel::wide_lanes_pay::<T>() => {
                 run_blocks::<T, N, Self, Ring<T>, WIDE>(self, ring, points, workspace, out)
             }
             FastPath::Ring(ring) if ring.block_pays() => {

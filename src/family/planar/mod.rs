@@ -67,8 +67,8 @@ impl<T: Real> PlanarParams<T> {
         &self,
         x: &[Point<T, N>; L],
     ) -> (Lanes<T, L>, Lanes<T, L>, u32) {
-        let xs = Lanes(x.map(|p| p[0] * self.inv_scale));
-        let ys = Lanes(x.map(|p| p[1] * self.inv_scale));
+        let xs = Lanes(std::array::from_fn(|i| x[i][0] * self.inv_scale));
+        let ys = Lanes(std::array::from_fn(|i| x[i][1] * self.inv_scale));
         let reach = Lanes::splat(self.reach);
         let within = xs.abs().le(reach) & ys.abs().le(reach);
         (xs, ys, (!within).bits())

@@ -222,9 +222,9 @@ impl<T: Real, const N: usize> WithCornerWeight<T> for OnePoint<'_, T, N> {
 /// formulas in two fused sweeps over the vertices (see [`Sweeps`]), so every row equals the
 /// one-point result bit for bit; the lanes it cannot take are handed back.
 impl<T: Real, const N: usize> GradientKernel<T, N> for Ring<T> {
-    /// AVX-512 where the CPU has it, unlike the ring's value kernel: the duals of the first
-    /// sweep keep more values live than AVX2's 16 registers hold (8 to 13% faster on the
-    /// README's 128-gon; see [`crate::kernel::arch`]).
+    /// AVX-512 where the CPU has it (with four lanes: eight were 3.5 times slower): the duals of
+    /// the first sweep keep more values live than AVX2's 16 registers hold (8 to 13% faster on
+    /// the README's 128-gon; see [`crate::kernel::arch`]).
     const AVX512: bool = true;
 
     fn gradient_scratch_len(&self) -> usize {
