@@ -87,11 +87,12 @@ impl<T: Real, const N: usize> LaneScratch<T, WIDE> for Workspace<T, N> {
 /// (the README's), the generic value kernel of the family (3D and up) runs 12 to 16% faster
 /// with it (four lanes), the closed polygons' gradient kernel 8 to 13% and `MeanValue2d`'s 4 to
 /// 12%, and the value kernels of closed polygons and of Wachspress coordinates take eight lanes
-/// with it ([`wide_lanes_pay`]); the other 2D value kernels ran 3 to 30% slower, the generic gradient kernel 20 to 30% slower (the compiler merged its duals'
-/// four-lane arrays into 512-bit vectors, with permutations between them), and the gradient
-/// kernels of Floater–Hormann–Kós and of open 2D shapes 5 to 25% slower, so they stay with
-/// AVX2. The results are the same bit for bit: every
-/// operation is an IEEE operation, rounded the same at any width.
+/// with it ([`wide_lanes_pay`]); the other 2D value kernels ran 3 to 30% slower, the generic
+/// gradient kernel 20 to 30% slower (the compiler merged its duals' four-lane arrays into
+/// 512-bit vectors, with permutations between them), and the gradient kernels of
+/// Floater–Hormann–Kós and of open 2D shapes 5 to 25% slower, so they stay with AVX2. The
+/// results are the same bit for bit: every operation is an IEEE operation, rounded the same at
+/// any width.
 pub(crate) fn arch(avx512: bool) -> pulp::Arch {
     let arch = pulp::Arch::new();
     #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
@@ -166,10 +167,10 @@ where
     evaluate_each(coords, &points[done..], workspace, &mut out[done * n..])
 }
 
-/// How many points (fewer than `lanes`, a block's) to evaluate one at a time before the blocks, so that
-/// each block's rows start as far from a page boundary as they can: only where a block's rows
-/// in every buffer (`(buffer, values per vertex)`) are whole pages, so that every block starts
-/// at the same place in a page (a closed 128-gon in f64: four rows of 1 KiB). Rows that start
+/// How many points (fewer than `lanes`, a block's) to evaluate one at a time before the
+/// blocks, so that each block's rows start as far from a page boundary as they can: only where
+/// a block's rows in every buffer (`(buffer, values per vertex)`) are whole pages, so that every
+/// block starts at the same place in a page (a closed 128-gon in f64: four rows of 1 KiB). Rows that start
 /// 16 bytes past a page boundary, where `vec!` puts a buffer this large, streamed out up to
 /// 20% slower than rows that start mid-page (measured in the README). The rows are the same
 /// either way: a point one at a time equals its lane in a block bit for bit.

@@ -917,6 +917,7 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
 /// [`FloaterHormannKos::evaluate`] for `L` points at once, through the same sweeps;
 /// lanes with an area of unusual size (near an edge's line: possibly on the boundary or at a
 /// pole), far away, or not finite, are handed back.
+///
 /// Four points at a time for discrete harmonic coordinates and the other `alpha` (at eight
 /// their sweeps keep more values live than the registers hold, and were slower), eight for
 /// Wachspress coordinates (see [`FloaterHormannKos::evaluate_rows`]).

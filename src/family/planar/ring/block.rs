@@ -1,4 +1,5 @@
-//! The closed-polygon kernel for `L` points at once (four, or eight with AVX-512): one fused pass over the vertices.
+//! The closed-polygon kernel for `L` points at once (four, or eight with AVX-512): one fused
+//! pass over the vertices.
 //!
 //! [`Ring::evaluate`](super::Ring) runs one point through several vectorized passes over
 //! per-vertex arrays; this kernel loads each vertex's data once and applies it to `L`
