@@ -13,7 +13,7 @@ use crate::coordinates::{
 };
 use crate::dual::Dual;
 use crate::error::EvalError;
-use crate::lanes::{LaneMask, Lanes, ALL_LANES, LANES, WIDE};
+use crate::lanes::{all_lanes, LaneMask, Lanes, ALL_LANES, LANES, WIDE};
 use crate::num::{Mask, Num};
 use crate::{Point, Real};
 
@@ -47,12 +47,6 @@ pub(crate) trait BlockKernel<T: Real, const N: usize, const L: usize = LANES> {
         rows: [&mut [T]; L],
         scratch: &mut [Lanes<T, L>],
     ) -> u32;
-}
-
-/// The bit mask with each of `L` lanes set.
-#[inline(always)]
-pub(crate) const fn all_lanes<const L: usize>() -> u32 {
-    (1 << L) - 1
 }
 
 /// Where a [`Workspace`] keeps the scratch of kernels of `L` lanes.

@@ -18,8 +18,14 @@ pub(crate) const LANES: usize = 4;
 /// `f64`; see [`crate::kernel::arch`]).
 pub(crate) const WIDE: usize = 8;
 
-/// The bit mask with every lane set (bit `i` for lane `i`).
-pub(crate) const ALL_LANES: u32 = (1 << LANES) - 1;
+/// The bit mask with every lane of a block of [`LANES`] set (bit `i` for lane `i`).
+pub(crate) const ALL_LANES: u32 = all_lanes::<LANES>();
+
+/// The bit mask with each of `L` lanes set.
+#[inline(always)]
+pub(crate) const fn all_lanes<const L: usize>() -> u32 {
+    (1 << L) - 1
+}
 
 /// One value per lane; the element-wise operations below compile to SIMD instructions.
 #[derive(Clone, Copy, Debug)]

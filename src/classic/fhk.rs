@@ -7,7 +7,7 @@ use super::{
 use crate::coordinates::{check_query, BarycentricCoordinates, Workspace};
 use crate::error::{EvalError, ShapeError};
 use crate::kernel::{self, run_blocks, run_gradient_blocks, BlockKernel};
-use crate::lanes::{LaneMask, Lanes, LANES, WIDE};
+use crate::lanes::{all_lanes, LaneMask, Lanes, LANES, WIDE};
 use crate::located::Location;
 use crate::num::{reciprocals, Num, ProductRange};
 use crate::power::Power;
@@ -940,7 +940,7 @@ impl<T: Real, const L: usize> BlockKernel<T, 2, L> for FloaterHormannKos<T> {
         let n = self.vertices.len();
         let redo = kernel::unusable_lanes(x, &rows, n);
         if redo != 0 || scratch.len() != 5 * n {
-            return kernel::all_lanes::<L>();
+            return all_lanes::<L>();
         }
         let (pass, w) = scratch.split_at_mut(4 * n);
         let mut f = FirstPass::split(pass, n);

@@ -12,7 +12,7 @@
 use super::super::formulas::{corner, CornerTerms, CornerWeight, Offset, WithCornerWeight};
 use super::{sum_in_fours, Ring, View};
 use crate::kernel::{self, BlockKernel};
-use crate::lanes::{LaneMask, Lanes, WIDE};
+use crate::lanes::{all_lanes, LaneMask, Lanes, WIDE};
 use crate::num::{Mask, Num};
 use crate::{Point, Real};
 
@@ -34,7 +34,7 @@ impl<T: Real, const N: usize, const L: usize> BlockKernel<T, N, L> for Ring<T> {
         scratch: &mut [Lanes<T, L>],
     ) -> u32 {
         if N != 2 {
-            return kernel::all_lanes::<L>();
+            return all_lanes::<L>();
         }
         self.params.weight.dispatch(Block {
             ring: self,
@@ -209,8 +209,8 @@ impl<T: Real, const L: usize> WithCornerWeight<T> for Block<'_, T, L> {
                 redo |= 1 << i;
             }
         }
-        if redo == kernel::all_lanes::<L>() || n < 3 || scratch.len() != 2 * n {
-            return kernel::all_lanes::<L>();
+        if redo == all_lanes::<L>() || n < 3 || scratch.len() != 2 * n {
+            return all_lanes::<L>();
         }
         let (acc, to_w) = scratch.split_at_mut(n);
         let mut pass = Pass {
