@@ -462,6 +462,38 @@ where
     }
 }
 
+/// A hint to the processor to bring the cache line holding `slice[at]` into its caches, for a
+/// kernel that writes there soon (nothing if `at` is out of bounds, or off x86-64). Results do
+/// not depend on it.
+#[inline(always)]
+pub(crate) fn prefetch<T>(slice: &[T], at: usize) {
+    #[cfg(target_arch = "x86_64")]
+    if let (Some(x), Some(sse)) = (slice.get(at), pulp::core_arch::x86::Sse::try_new()) {
+        sse._mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>((x as *const T).cast());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (slice, at);
+}
+
+/// At vertex `k` of a kernel's sweep, where `k` is a multiple of the values a cache line holds
+/// (`m`: 8 in `f64`), the hint [`prefetch`] for the lines of `rows` that hold vertices `k` to
+/// `k + m - 1` (`per` values each: 1 for rows of coordinates, `N` for rows of gradients, so
+/// `per` lines a row): the rows are written when the
+/// sweep is done, and lines asked for during it arrive while it computes (at 100 000 points
+/// the 128-gon's gradient rows, which did not fit the caches, cost 170 to 190 ns per point to
+/// write without it).
+#[inline(always)]
+pub(crate) fn prefetch_rows<T, const L: usize>(rows: &[&mut [T]; L], k: usize, per: usize) {
+    let line = (64 / std::mem::size_of::<T>()).max(1);
+    if k.is_multiple_of(line) {
+        for row in rows {
+            for j in (0..line * per).step_by(line) {
+                prefetch(row, k * per + j);
+            }
+        }
+    }
+}
+
 /// The lanes a block kernel cannot take from the start: a point with a non-finite coordinate
 /// (the one-point path reports it), or a row that is not `n` long.
 #[inline(always)]

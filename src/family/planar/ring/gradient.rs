@@ -406,6 +406,8 @@ impl<T: Real, const N: usize> Rows<'_, T, N> {
         }
         self.finite = self.finite & finite;
         self.done[v] = Dual::new(l, g);
+        kernel::prefetch_rows(&self.rows, v, 1);
+        kernel::prefetch_rows(&self.grads, v, N);
     }
 
     /// Every lane's row and gradient rows from `done`, for the lanes in `write`.
