@@ -398,13 +398,15 @@ fn four_weights<V: Num>(f: &FirstPass<'_, V>, k: usize, w: &mut [V]) -> V {
 /// [`weights`] for `alpha = 0` (Wachspress coordinates, whose numerators are the corners'
 /// doubled areas): `w_k = corner_k / (A2_{k-1} A2_k)`, vertex `k`'s with edge `k`, vertex 0's
 /// last (from edge `n - 1`'s), nothing per vertex through memory; returns what [`weights`]
-/// does.
+/// does. `rows` are the block's rows, whose cache lines it asks for ahead
+/// ([`kernel::prefetch_rows`]; none for one point).
 #[inline(always)]
-fn wachspress_weights<T: Real, V: Num<Scalar = T>>(
+fn wachspress_weights<T: Real, V: Num<Scalar = T>, const R: usize>(
     geometry: &[VertexData<T>],
     (xs, ys): (V, V),
     (far2, side): (T, T),
     w: &mut [V],
+    rows: &[&mut [T]; R],
 ) -> (V::Mask, V) {
     let n = geometry.len();
     let w = &mut w[..n];
@@ -415,6 +417,7 @@ fn wachspress_weights<T: Real, V: Num<Scalar = T>>(
     let mut total = V::zero();
     let whole = n - n % 4;
     for k in (0..whole).step_by(4) {
+        kernel::prefetch_rows(rows, k, 1);
         let mut area = [V::zero(); 4];
         for (j, a) in area.iter_mut().enumerate() {
             (_, *a) = edge_area(&geometry[k + j], point, &mut least);
@@ -464,13 +467,15 @@ fn along<T: Real, V: Num<Scalar = T>>((dx, dy): (V, V), (ex, ey): (T, T)) -> V {
 /// `N_k / (A2_{k-1} A2_k)` with `c = r^2` in exact arithmetic, with two dot products and two
 /// multiplications per edge and one difference per vertex instead of `c_k`, `B2_k` and the
 /// three terms of `N_k`, and nothing per vertex through memory. Vertex `k`'s weight comes with
-/// edge `k + 1` (its `D_{k+1}`), vertex 0's last; returns what [`weights`] does.
+/// edge `k + 1` (its `D_{k+1}`), vertex 0's last; returns what [`weights`] does, and asks for
+/// the cache lines of `rows` as [`wachspress_weights`] does.
 #[inline(always)]
-fn harmonic_weights<T: Real, V: Num<Scalar = T>>(
+fn harmonic_weights<T: Real, V: Num<Scalar = T>, const R: usize>(
     geometry: &[VertexData<T>],
     (xs, ys): (V, V),
     (far2, side): (T, T),
     w: &mut [V],
+    rows: &[&mut [T]; R],
 ) -> (V::Mask, V) {
     let n = geometry.len();
     let w = &mut w[..n];
@@ -486,6 +491,7 @@ fn harmonic_weights<T: Real, V: Num<Scalar = T>>(
     let mut total = V::zero();
     let whole = n - n % 4;
     for k in (0..whole).step_by(4) {
+        kernel::prefetch_rows(rows, k, 1);
         let (mut area, mut s, mut t) = ([V::zero(); 4], [V::zero(); 4], [V::zero(); 4]);
         for j in 0..4 {
             let g = &geometry[k + j];
@@ -740,18 +746,19 @@ impl<T: Real> FloaterHormannKos<T> {
 
     /// The first pass and the weights ([`weights`]) for the scaled point `(xs, ys)`, into `f`
     /// and `w`: the points with an area of unusual size (whose weights are not reliable) and
-    /// the weights' sum.
+    /// the weights' sum (`rows`: see [`wachspress_weights`]).
     #[inline(always)]
-    fn first_and_weights<V: Num<Scalar = T>>(
+    fn first_and_weights<V: Num<Scalar = T>, const R: usize>(
         &self,
         (xs, ys): (V, V),
         f: &mut FirstPass<'_, V>,
         w: &mut [V],
+        rows: &[&mut [T]; R],
     ) -> (V::Mask, V) {
         let (g, p, limits) = (&self.geometry, self.power, (self.far2, self.side));
         match self.power {
-            Power::Zero => wachspress_weights(g, (xs, ys), limits, w),
-            Power::Two => harmonic_weights(g, (xs, ys), limits, w),
+            Power::Zero => wachspress_weights(g, (xs, ys), limits, w, rows),
+            Power::Two => harmonic_weights(g, (xs, ys), limits, w, rows),
             _ => weights(g, p, (xs, ys), limits, f, w),
         }
     }
@@ -766,7 +773,7 @@ impl<T: Real> FloaterHormannKos<T> {
     ) -> (FirstPass<'a, T>, bool, T) {
         let mut f = FirstPass::split(scratch, self.vertices.len());
         let xs = (x[0] * self.inv_scale, x[1] * self.inv_scale);
-        let (unusual, total) = self.first_and_weights(xs, &mut f, out);
+        let (unusual, total) = self.first_and_weights(xs, &mut f, out, &[]);
         (f, unusual, total)
     }
 
@@ -946,7 +953,13 @@ impl<T: Real, const L: usize> BlockKernel<T, 2, L> for FloaterHormannKos<T> {
         let mut f = FirstPass::split(pass, n);
         let xs = Lanes(std::array::from_fn(|i| x[i][0] * self.inv_scale));
         let ys = Lanes(std::array::from_fn(|i| x[i][1] * self.inv_scale));
-        let (unusual, total) = self.first_and_weights((xs, ys), &mut f, w);
+        // (The rows' cache lines asked for ahead only where they are long: at n = 32 that cost
+        // 4 to 6%, see `kernel::prefetch_rows`.)
+        let (unusual, total) = if n >= kernel::PREFETCH_FROM {
+            self.first_and_weights((xs, ys), &mut f, w, &rows)
+        } else {
+            self.first_and_weights((xs, ys), &mut f, w, &[])
+        };
         let redo = unusual.bits();
         // Normalize, as `normalize` does.
         let usable = !LaneMask::from_bits(redo) & !total.eq(Lanes::zero()) & total.is_finite();

@@ -447,9 +447,9 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
             on_edge,
             tiny,
         } = if subnormal_possible::<T>() {
-            self.sweep::<true>(xs, ys, weights)
+            self.sweep::<true>(xs, ys, weights, &rows)
         } else {
-            self.sweep::<false>(xs, ys, weights)
+            self.sweep::<false>(xs, ys, weights, &rows)
         };
         // (A distance of zero is the smallest: at a vertex exactly when `rmin` is zero.)
         let at_vertex = rmin.eq(Lanes::zero());
@@ -476,13 +476,15 @@ struct Sweep<T: Real> {
 impl<T: Real> MeanValue2d<T> {
     /// The block kernel's one pass over the vertices for the scaled points `(xs, ys)`: each
     /// offset computed once and carried to the next vertex, the weights into `weights` (`n`);
-    /// with `CHECK`, the test of [`weight`] for subnormal denominators.
+    /// with `CHECK`, the test of [`weight`] for subnormal denominators; the cache lines of
+    /// `rows` asked for on the way ([`kernel::prefetch_rows`]).
     #[inline(always)]
     fn sweep<const CHECK: bool>(
         &self,
         xs: Lanes<T>,
         ys: Lanes<T>,
         weights: &mut [Lanes<T>],
+        rows: &[&mut [T]; LANES],
     ) -> Sweep<T> {
         let n = self.vertices.len();
         let (v, inv_scale) = (&self.vertices, self.inv_scale);
@@ -502,6 +504,7 @@ impl<T: Real> MeanValue2d<T> {
         let (mut here, mut previous) = (first, last);
         let (body, end) = weights[..n].split_at_mut(n - 1);
         for (i, w) in body.iter_mut().enumerate() {
+            kernel::prefetch_rows(rows, i, 1);
             let ahead = offset(xs, ys, &v[i + 1], inv_scale);
             let (t, on) = half_tan(&self.edges[i], here, ahead);
             sweep.on_edge = sweep.on_edge | on;

@@ -294,14 +294,16 @@ impl<T: Real, const N: usize> Sweeps<'_, T, N> {
     }
 
     /// The first sweep: corner `k`'s weight into `weights[k]`, segment `k`'s `A2` into
-    /// `area2[k]` and `omega_k m sin(phi) Vol(S)` into `to_w[k]`; returns the lanes on a
-    /// segment or within [`crate::tolerance::gradient_near`] of a vertex.
+    /// `area2[k]` and `omega_k m sin(phi) Vol(S)` into `to_w[k]`, asking for the cache lines of
+    /// the rows and gradient rows the block will write ([`kernel::prefetch_rows`]); returns the
+    /// lanes on a segment or within [`crate::tolerance::gradient_near`] of a vertex.
     #[inline(always)]
     fn weights(
         &self,
         weights: &mut [Dual<Lanes<T>, N>],
         area2: &mut [Dual<Lanes<T>, N>],
         to_w: &mut [Dual<Lanes<T>, N>],
+        (rows, grads): (&[&mut [T]; LANES], &[&mut [T]; LANES]),
     ) -> LaneMask {
         let n = self.v.len();
         let near = Lanes::splat(crate::tolerance::gradient_near::<T>());
@@ -322,6 +324,8 @@ impl<T: Real, const N: usize> Sweeps<'_, T, N> {
                 (first, closing)
             };
             on = on | here.r.v.le(near);
+            kernel::prefetch_rows(rows, k, 1);
+            kernel::prefetch_rows(grads, k, N);
             let inv_d = seg.inv_d;
             let w = self.weight.apply(prev_inv_d, inv_d, here.r);
             weights[k] = w;
@@ -406,8 +410,6 @@ impl<T: Real, const N: usize> Rows<'_, T, N> {
         }
         self.finite = self.finite & finite;
         self.done[v] = Dual::new(l, g);
-        kernel::prefetch_rows(&self.rows, v, 1);
-        kernel::prefetch_rows(&self.grads, v, N);
     }
 
     /// Every lane's row and gradient rows from `done`, for the lanes in `write`.
@@ -455,7 +457,7 @@ impl<T: Real, const N: usize> WithCornerWeight<T> for Block<'_, T, N> {
         };
         let (weights, rest) = scratch.split_at_mut(n);
         let (area2, to_w) = rest.split_at_mut(n);
-        let on = sweeps.weights(weights, area2, to_w);
+        let on = sweeps.weights(weights, area2, to_w, (&rows, &grads));
         // W (as the one-point path adds the centred terms, whose values are these) and the
         // centring.
         let raw = sum_in_fours(&to_w[..n]);
