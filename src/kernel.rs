@@ -475,20 +475,15 @@ pub(crate) fn prefetch<T>(slice: &[T], at: usize) {
     let _ = (slice, at);
 }
 
-/// The shortest rows (in values) for which the Floater–Hormann–Kós kernel asks for their cache
-/// lines ahead ([`prefetch_rows`]): at 32 vertices the prefetches cost 4 to 6% of its time (its
-/// sweep is short, its rows of 100 000 points nearly fit the caches), at 128 nothing, at 512
-/// they save 6 to 19%.
-pub(crate) const PREFETCH_FROM: usize = 64;
-
 /// At vertex `k` of a kernel's sweep, where `k` is a multiple of the values a cache line holds
-/// (`m`: 8 in `f64`), the hint [`prefetch`] for the lines of `rows` that hold vertices `k` to
-/// `k + m - 1` (`per` values each: 1 for rows of coordinates, `N` for rows of gradients, so
-/// `per` lines a row). The rows are written after the sweeps; lines asked for during them
-/// arrive while they compute (at 100 000 points, the 128-gon's gradient rows, which do not fit
-/// the caches, cost 170 to 190 ns per point to write without it). (Asking at every vertex for
-/// the lines of one row, `k % L`, was slower for the gradients: 641-678 -> 700-911 ns per
-/// point.)
+/// (`m`: 8 in `f64`, 16 in `f32`), the hint [`prefetch`] for the lines of `rows` that hold
+/// vertices `k` to `k + m - 1` (`per` values each: 1 for rows of coordinates, `N` for rows of
+/// gradients, so `per` lines a row; for rows that do not start on a line, the lines holding
+/// their values at `k * per`, `(k + m) * per`, ..., which may leave a row's last line to the
+/// processor's own prefetching). The rows are written after the sweeps; lines asked for during
+/// them arrive while they compute: at 100 000 points the 128-gon's gradients went from 814-832
+/// to 628-654 ns per point. (Asking at every vertex for the lines of one row, `k % L`, was
+/// slower for the gradients: 641-678 -> 700-911 ns per point.)
 #[inline(always)]
 pub(crate) fn prefetch_rows<T, const L: usize>(rows: &[&mut [T]; L], k: usize, per: usize) {
     let line = (64 / std::mem::size_of::<T>()).max(1);

@@ -179,6 +179,14 @@ pub(crate) const LARGEST_INTEGER_EXPONENT: i32 = 64;
 /// lanes fill only half a register.
 pub(crate) const RING_BLOCK_F32_VERTICES: usize = 96;
 
+/// `64` vertices: the shortest rows for which the Floater–Hormann–Kós value kernel (Wachspress
+/// and discrete harmonic coordinates) asks for their cache lines ahead
+/// ([`crate::kernel::prefetch_rows`]). Measured at 32 vertices, where the prefetches cost 4 to
+/// 6% of its time (its sweep is short, and its rows of 100 000 points nearly fit the caches),
+/// at 128, where they changed nothing, and at 512, where they saved 10 to 19%; 64 itself lies
+/// between, not measured.
+pub(crate) const PREFETCH_FROM: usize = 64;
+
 /// `16` points: [`crate::batch::for_each_row`] evaluates its stream in blocks of this many, so
 /// the block kernels apply while the sink still sees rows one by one.
 pub(crate) const STREAM_BLOCK: usize = 16;

@@ -399,7 +399,8 @@ fn four_weights<V: Num>(f: &FirstPass<'_, V>, k: usize, w: &mut [V]) -> V {
 /// doubled areas): `w_k = corner_k / (A2_{k-1} A2_k)`, vertex `k`'s with edge `k`, vertex 0's
 /// last (from edge `n - 1`'s), nothing per vertex through memory; returns what [`weights`]
 /// does. `rows` are the block's rows, whose cache lines it asks for ahead
-/// ([`kernel::prefetch_rows`]; none for one point).
+/// ([`kernel::prefetch_rows`]; none for one point, nor for blocks of fewer than
+/// [`tolerance::PREFETCH_FROM`] vertices).
 #[inline(always)]
 fn wachspress_weights<T: Real, V: Num<Scalar = T>, const R: usize>(
     geometry: &[VertexData<T>],
@@ -439,6 +440,7 @@ fn wachspress_weights<T: Real, V: Num<Scalar = T>, const R: usize>(
         q_prev = q[3];
     }
     for (k, g) in geometry.iter().enumerate().skip(whole) {
+        kernel::prefetch_rows(rows, k, 1);
         let (_, area) = edge_area(g, point, &mut least);
         let q = V::one() / area;
         if k == 0 {
@@ -521,6 +523,7 @@ fn harmonic_weights<T: Real, V: Num<Scalar = T>, const R: usize>(
         (sigma_2, sigma_1, q_prev) = (sigma[2], sigma[3], q[3]);
     }
     for (k, g) in geometry.iter().enumerate().skip(whole) {
+        kernel::prefetch_rows(rows, k, 1);
         let (d, area) = edge_area(g, point, &mut least);
         let q = V::one() / area;
         let (sigma, t) = (along(d, (g.ex, g.ey)) * q, along(d, e_prev));
@@ -746,7 +749,7 @@ impl<T: Real> FloaterHormannKos<T> {
 
     /// The first pass and the weights ([`weights`]) for the scaled point `(xs, ys)`, into `f`
     /// and `w`: the points with an area of unusual size (whose weights are not reliable) and
-    /// the weights' sum (`rows`: see [`wachspress_weights`]).
+    /// the weights' sum (`rows`: see [`wachspress_weights`]; used for `alpha` 0 and 2 only).
     #[inline(always)]
     fn first_and_weights<V: Num<Scalar = T>, const R: usize>(
         &self,
@@ -954,8 +957,8 @@ impl<T: Real, const L: usize> BlockKernel<T, 2, L> for FloaterHormannKos<T> {
         let xs = Lanes(std::array::from_fn(|i| x[i][0] * self.inv_scale));
         let ys = Lanes(std::array::from_fn(|i| x[i][1] * self.inv_scale));
         // (The rows' cache lines asked for ahead only where they are long: at n = 32 that cost
-        // 4 to 6%, see `kernel::prefetch_rows`.)
-        let (unusual, total) = if n >= kernel::PREFETCH_FROM {
+        // 4 to 6%, see `tolerance::PREFETCH_FROM`.)
+        let (unusual, total) = if n >= tolerance::PREFETCH_FROM {
             self.first_and_weights((xs, ys), &mut f, w, &rows)
         } else {
             self.first_and_weights((xs, ys), &mut f, w, &[])

@@ -511,6 +511,7 @@ impl<T: Real> MeanValue2d<T> {
             *w = sweep.vertex::<CHECK>(here.r, previous, t, normal);
             (here, previous) = (ahead, t);
         }
+        kernel::prefetch_rows(rows, n - 1, 1);
         end[0] = sweep.vertex::<CHECK>(here.r, previous, last, normal);
         sweep
     }

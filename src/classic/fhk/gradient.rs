@@ -353,7 +353,8 @@ impl<T: Real> GradientKernel<T, 2> for FloaterHormannKos<T> {
             return ALL_LANES;
         }
         let mut p = parts(scratch, n);
-        for (d, v) in p.d.iter_mut().zip(&self.vertices) {
+        for (k, (d, v)) in p.d.iter_mut().zip(&self.vertices).enumerate() {
+            kernel::prefetch_rows(&grads, k, 2);
             *d = self.difference_duals([px - Lanes::splat(v[0]), py - Lanes::splat(v[1])], unit);
         }
         self.scaled_weights(&mut p);

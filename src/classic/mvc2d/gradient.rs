@@ -280,7 +280,8 @@ impl<T: Real> GradientKernel<T, 2> for MeanValue2d<T> {
         }
         redo |= smallest.lt(Lanes::splat(pull_distance::<T>())).bits();
         let ratio = inv_s / Lanes::splat(self.inv_scale);
-        for (o, v) in offsets.iter_mut().zip(&self.vertices) {
+        for (k, (o, v)) in offsets.iter_mut().zip(&self.vertices).enumerate() {
+            kernel::prefetch_rows(&grads, k, 2);
             let d = [px - Lanes::splat(v[0]), py - Lanes::splat(v[1])];
             *o = self.offset_duals(d, inv_s);
         }
