@@ -164,10 +164,10 @@ where
 /// How many points (fewer than `lanes`, a block's) to evaluate one at a time before the
 /// blocks, so that each block's rows start as far from a page boundary as they can: only where
 /// a block's rows in every buffer (`(buffer, values per vertex)`) are whole pages, so that every
-/// block starts at the same place in a page (a closed 128-gon in f64: four rows of 1 KiB). Rows that start
-/// 16 bytes past a page boundary, where `vec!` puts a buffer this large, streamed out up to
-/// 20% slower than rows that start mid-page (measured in the README). The rows are the same
-/// either way: a point one at a time equals its lane in a block bit for bit.
+/// block starts at the same place in a page (a closed 128-gon in f64: four rows of 1 KiB).
+/// Rows that start 16 bytes past a page boundary, where `vec!` puts a buffer this large,
+/// streamed out up to 20% slower than rows that start mid-page (measured in the README). The
+/// rows are the same either way: a point one at a time equals its lane in a block bit for bit.
 pub(crate) fn page_peel<T>(buffers: &[(&[T], usize)], n: usize, lanes: usize) -> usize {
     const PAGE: usize = 4096;
     let row = |per: usize| {

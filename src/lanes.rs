@@ -1,8 +1,8 @@
 //! Several query points side by side: [`Lanes`] holds one value per point and is a [`Num`], so
 //! every formula written over [`Num`] evaluates four points at once (or [`WIDE`], eight, for the
-//! kernels that take them). Its element-wise operations
-//! compile to SIMD instructions (AVX2 where the CPU has it: the kernels that use it run under
-//! `pulp`'s run-time dispatch, see [`crate::kernel`]).
+//! kernels that take them). Its element-wise operations compile to SIMD instructions (AVX2, or
+//! AVX-512 for some kernels, where the CPU has it: the kernels that use it run under `pulp`'s
+//! run-time dispatch, see [`crate::kernel`]).
 //!
 //! Each lane performs exactly the IEEE operations a one-point evaluation performs, so a formula
 //! evaluated with lanes gives the one-point results bit for bit.
