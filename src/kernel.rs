@@ -80,8 +80,8 @@ impl<T: Real, const N: usize> LaneScratch<T, WIDE> for Workspace<T, N> {
 /// 512-bit vectors for the kernels of [`WIDE`] lanes) where it has that. On an AVX-512 machine
 /// (the README's), the generic value kernel of the family (3D and up) runs 12 to 16% faster
 /// with it (four lanes), the closed polygons' gradient kernel 8 to 13% and `MeanValue2d`'s 4 to
-/// 12%, and the value kernels of closed polygons and of Wachspress coordinates take eight lanes
-/// with it ([`wide_lanes_pay`]); the other 2D value kernels ran 3 to 30% slower, the generic
+/// 12%, and the value kernels of closed polygons and of Floater–Hormann–Kós coordinates take
+/// eight lanes with it ([`wide_lanes_pay`]); the other 2D value kernels ran 3 to 30% slower, the generic
 /// gradient kernel 20 to 30% slower (the compiler merged its duals' four-lane arrays into
 /// 512-bit vectors, with permutations between them), and the gradient kernels of
 /// Floater–Hormann–Kós and of open 2D shapes 5 to 25% slower, so they stay with AVX2. The
@@ -735,7 +735,7 @@ mod tests {
         assert_eq!(page_peel(&[(start, 1)], 128, WIDE), 2);
     }
 
-    /// The kernels of eight lanes (the closed polygons' family, Wachspress coordinates) give
+    /// The kernels of eight lanes (the closed polygons' family, Floater–Hormann–Kós) give
     /// every point's row bit for bit as one point at a time, whatever the CPU (`evaluate_rows`
     /// takes them only where AVX-512 is there): inside, outside, on and next to edges, at and
     /// next to vertices, far away, with a number of points that leaves a partial block.
@@ -774,14 +774,17 @@ mod tests {
         let inside: [Point<f64, 2>; WIDE] =
             std::array::from_fn(|i| Point::from([0.1 * i as f64 - 0.3, 0.2 - 0.05 * i as f64]));
         assert_eq!(handed_back(kernel, 13, inside), 0);
-        let wachspress = crate::FloaterHormannKos::new(polygon.clone(), 0.0).unwrap();
-        assert_eq!(handed_back(&wachspress, 13, inside), 0);
         let mut ws = Workspace::new();
         run_blocks::<f64, 2, _, _, WIDE>(&ring, kernel, &points, &mut ws, &mut rows).unwrap();
         check(&ring, &rows);
-        rows.fill(f64::NAN);
-        run_blocks::<f64, 2, _, _, WIDE>(&wachspress, &wachspress, &points, &mut ws, &mut rows)
-            .unwrap();
-        check(&wachspress, &rows);
+        // Wachspress, mean value, discrete harmonic and another alpha: each sweep of
+        // Floater–Hormann–Kós coordinates.
+        for alpha in [0.0, 1.0, 2.0, 0.5] {
+            let fhk = crate::FloaterHormannKos::new(polygon.clone(), alpha).unwrap();
+            assert_eq!(handed_back(&fhk, 13, inside), 0, "alpha {alpha}");
+            rows.fill(f64::NAN);
+            run_blocks::<f64, 2, _, _, WIDE>(&fhk, &fhk, &points, &mut ws, &mut rows).unwrap();
+            check(&fhk, &rows);
+        }
     }
 }

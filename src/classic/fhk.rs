@@ -861,16 +861,16 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
     }
 
     /// The coordinates at many points, equal bit for bit to [`evaluate`](Self::evaluate) at
-    /// each, evaluated four at a time (Wachspress coordinates eight at a time where the CPU has
-    /// AVX-512, whose 512-bit divisions take as long as 256-bit ones: 7 to 27% faster than four,
-    /// see the README).
+    /// each, evaluated four at a time, or eight where the CPU has AVX-512 (`f64`), whose 512-bit
+    /// divisions take as long as 256-bit ones: on the README's AMD machine Wachspress coordinates
+    /// 7 to 27% faster than four, discrete harmonic 15 to 33%, `alpha` = 1 and 1/2 3 to 17%.
     fn evaluate_rows(
         &self,
         points: &[Point<T, 2>],
         workspace: &mut Workspace<T, 2>,
         out: &mut [T],
     ) -> Result<(), EvalError> {
-        if matches!(self.power, Power::Zero) && kernel::wide_lanes_pay::<T>() {
+        if kernel::wide_lanes_pay::<T>() {
             run_blocks::<T, 2, Self, Self, WIDE>(self, self, points, workspace, out)
         } else {
             run_blocks::<T, 2, Self, Self, LANES>(self, self, points, workspace, out)
@@ -928,12 +928,9 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
 /// lanes with an area of unusual size (near an edge's line: possibly on the boundary or at a
 /// pole), far away, or not finite, are handed back.
 ///
-/// Four points at a time for discrete harmonic coordinates and the other `alpha` (at eight
-/// their sweeps keep more values live than the registers hold, and were slower), eight for
-/// Wachspress coordinates (see [`FloaterHormannKos::evaluate_rows`]).
+/// Four or eight points at a time (see [`FloaterHormannKos::evaluate_rows`]).
 impl<T: Real, const L: usize> BlockKernel<T, 2, L> for FloaterHormannKos<T> {
-    /// (Wachspress coordinates, eight lanes at a time, with AVX-512; see
-    /// [`kernel::arch`].)
+    /// (Eight lanes at a time with AVX-512; see [`kernel::arch`].)
     const AVX512: bool = L == WIDE;
 
     fn block_scratch_len(&self) -> usize {
