@@ -15,7 +15,7 @@ use crate::dual::Dual;
 use crate::error::EvalError;
 use crate::lanes::{all_lanes, LaneMask, Lanes, ALL_LANES, LANES, WIDE};
 use crate::num::{Mask, Num};
-use crate::{Point, Real};
+use crate::{tolerance, Point, Real};
 
 /// Whether four `f64` lanes fit one SIMD register here (AVX2 on x86-64, detected at run time).
 pub(crate) fn wide_simd() -> bool {
@@ -540,7 +540,8 @@ pub(crate) fn write_rows<T: Real, const L: usize>(
 ) -> u32 {
     let inv = Lanes(std::array::from_fn(|i| T::one() / total.0[i]));
     let fast = usable & inv.is_finite();
-    let mut redo = (!usable).bits() | scale_rows(&mut rows, acc, inv, (!fast).bits());
+    let mut redo =
+        (!usable).bits() | scale_rows::<T, L, false>(&mut rows, acc, inv, (!fast).bits());
     for (i, row) in rows.into_iter().enumerate() {
         if !usable.lane(i) || fast.lane(i) {
             continue;
@@ -561,15 +562,42 @@ pub(crate) fn write_rows<T: Real, const L: usize>(
 /// Row `i` = lane `i` of `acc` times `inv[i]`, for every lane not in `skip`; the lanes where a
 /// coordinate is not finite. The rows are written one after the other (a single stream of
 /// stores: interleaving the rows' stores stalls on some sizes), `L` vertices at a time;
-/// `finite` sums zero exactly when every coordinate is finite.
+/// `finite` sums zero exactly when every coordinate is finite. From
+/// [`tolerance::TRANSPOSE_FROM`] vertices, with `TRANSPOSE`, eight lanes of `f64` with AVX-512
+/// are written from tiles transposed in registers instead ([`transposed`]): the closed
+/// polygons' kernels. The Floater–Hormann–Kós kernel writes its rows as before: with the same
+/// code inlined the compiler vectorized its sweep worse (in 128- and 256-bit pieces, with
+/// spills: 1.3x to 1.6x slower), and out of line, in a dispatch of its own, it was 14 to 24%
+/// faster at n = 128 and 512 but 12 to 47% slower at 8 and 32 (not kept: a kernel of its own
+/// for long rows, as the closed polygons', is left to try).
 #[inline(always)]
-pub(crate) fn scale_rows<T: Real, const L: usize>(
+pub(crate) fn scale_rows<T: Real, const L: usize, const TRANSPOSE: bool>(
     rows: &mut [&mut [T]; L],
     acc: &[Lanes<T, L>],
     inv: Lanes<T, L>,
     skip: u32,
 ) -> u32 {
     let n = acc.len();
+    #[cfg(target_arch = "x86_64")]
+    if TRANSPOSE
+        && n >= tolerance::TRANSPOSE_FROM
+        && skip == 0
+        && rows.iter().all(|row| row.len() == n)
+    {
+        if let Some((done, mut bad)) = transposed::scale_tiles(rows, acc, inv) {
+            for (i, row) in rows.iter_mut().enumerate() {
+                let mut finite = true;
+                for (out, from) in row[done..].iter_mut().zip(&acc[done..]) {
+                    *out = from.0[i] * inv.0[i];
+                    finite &= out.is_finite();
+                }
+                if !finite {
+                    bad |= 1 << i;
+                }
+            }
+            return bad;
+        }
+    }
     let whole = n - n % L;
     let mut bad = 0;
     for (i, row) in rows.iter_mut().enumerate() {
@@ -593,6 +621,109 @@ pub(crate) fn scale_rows<T: Real, const L: usize>(
         }
     }
     bad
+}
+
+/// [`scale_rows`] for `f64` in whole tiles of eight vertices by the eight rows, transposed in
+/// AVX-512 registers. The generic loop takes a row's lane of eight vertices with eight scalar
+/// loads and writes it with eight scalar stores (the compiler does not turn the strided loads
+/// into shuffles): a quarter of the closed polygons' kernel on a 128-gon in a profile. Here a
+/// tile is eight vector loads, 24 shuffles, and one vector multiplication and store per row. The same products, so the same
+/// rows bit for bit; the type is found with `Any` (no `unsafe`), the instructions are
+/// `pulp`'s safe wrappers.
+#[cfg(target_arch = "x86_64")]
+mod transposed {
+    use super::{Lanes, Real};
+    use core::arch::x86_64::{__m512d, __m512i};
+    use pulp::cast;
+    use pulp::core_arch::x86::Avx512f;
+    use std::any::{Any, TypeId};
+
+    /// The tiles of [`super::scale_rows`] (no lane to skip, every row `acc.len()` long): the
+    /// vertices done and the rows with a coordinate that is not finite among them, or `None`
+    /// where this form does not apply (`T` is not `f64`, `L` not eight, or the CPU lacks
+    /// AVX-512), before anything is written.
+    #[inline(always)]
+    pub(super) fn scale_tiles<T: Real, const L: usize>(
+        rows: &mut [&mut [T]; L],
+        acc: &[Lanes<T, L>],
+        inv: Lanes<T, L>,
+    ) -> Option<(usize, u32)> {
+        if TypeId::of::<T>() != TypeId::of::<f64>() || L != 8 {
+            return None;
+        }
+        tiles(rows, acc, inv)
+    }
+
+    /// The tiles' loop of [`scale_tiles`].
+    #[inline(always)]
+    fn tiles<T: Real, const L: usize>(
+        rows: &mut [&mut [T]; L],
+        acc: &[Lanes<T, L>],
+        inv: Lanes<T, L>,
+    ) -> Option<(usize, u32)> {
+        let inv = (&inv as &dyn Any).downcast_ref::<Lanes<f64, 8>>()?;
+        let avx = Avx512f::try_new()?;
+        let (tiles, _) = acc.as_chunks::<8>();
+        let zero = cast::<[f64; 8], __m512d>([0.0; 8]);
+        let mut finite = [zero; 8];
+        let scale: [__m512d; 8] = std::array::from_fn(|i| cast([inv.0[i]; 8]));
+        for (t, tile) in tiles.iter().enumerate() {
+            // (Always `Some` for `f64`, as `inv` was.)
+            let tile = (tile as &dyn Any).downcast_ref::<[Lanes<f64, 8>; 8]>()?;
+            let columns = transpose8(avx, std::array::from_fn(|j| cast(tile[j].0)));
+            for (i, row) in rows.iter_mut().enumerate() {
+                let s = avx._mm512_mul_pd(columns[i], scale[i]);
+                finite[i] = avx._mm512_add_pd(finite[i], avx._mm512_sub_pd(s, s));
+                let out = row.as_chunks_mut::<8>().0.get_mut(t)?;
+                *(out as &mut dyn Any).downcast_mut::<[f64; 8]>()? = cast(s);
+            }
+        }
+        let mut bad = 0;
+        for (i, f) in finite.iter().enumerate() {
+            if cast::<__m512d, [f64; 8]>(*f).iter().any(|f| *f != 0.0) {
+                bad |= 1 << i;
+            }
+        }
+        Some((8 * tiles.len(), bad))
+    }
+
+    /// The 8 x 8 transposition: lane `i` of `r[j]` becomes lane `j` of the `i`-th result (in
+    /// three rounds: pairs, with `unpack`; fours, with two-source permutations; halves).
+    #[inline(always)]
+    fn transpose8(avx: Avx512f, r: [__m512d; 8]) -> [__m512d; 8] {
+        let t = [
+            avx._mm512_unpacklo_pd(r[0], r[1]),
+            avx._mm512_unpackhi_pd(r[0], r[1]),
+            avx._mm512_unpacklo_pd(r[2], r[3]),
+            avx._mm512_unpackhi_pd(r[2], r[3]),
+            avx._mm512_unpacklo_pd(r[4], r[5]),
+            avx._mm512_unpackhi_pd(r[4], r[5]),
+            avx._mm512_unpacklo_pd(r[6], r[7]),
+            avx._mm512_unpackhi_pd(r[6], r[7]),
+        ];
+        let even: __m512i = cast([0i64, 1, 8, 9, 4, 5, 12, 13]);
+        let odd: __m512i = cast([2i64, 3, 10, 11, 6, 7, 14, 15]);
+        let u = [
+            avx._mm512_permutex2var_pd(t[0], even, t[2]),
+            avx._mm512_permutex2var_pd(t[1], even, t[3]),
+            avx._mm512_permutex2var_pd(t[0], odd, t[2]),
+            avx._mm512_permutex2var_pd(t[1], odd, t[3]),
+            avx._mm512_permutex2var_pd(t[4], even, t[6]),
+            avx._mm512_permutex2var_pd(t[5], even, t[7]),
+            avx._mm512_permutex2var_pd(t[4], odd, t[6]),
+            avx._mm512_permutex2var_pd(t[5], odd, t[7]),
+        ];
+        [
+            avx._mm512_shuffle_f64x2::<0x44>(u[0], u[4]),
+            avx._mm512_shuffle_f64x2::<0x44>(u[1], u[5]),
+            avx._mm512_shuffle_f64x2::<0x44>(u[2], u[6]),
+            avx._mm512_shuffle_f64x2::<0x44>(u[3], u[7]),
+            avx._mm512_shuffle_f64x2::<0xEE>(u[0], u[4]),
+            avx._mm512_shuffle_f64x2::<0xEE>(u[1], u[5]),
+            avx._mm512_shuffle_f64x2::<0xEE>(u[2], u[6]),
+            avx._mm512_shuffle_f64x2::<0xEE>(u[3], u[7]),
+        ]
+    }
 }
 
 /// [`run_blocks`] as an operation for `pulp`'s dispatch.
@@ -735,21 +866,30 @@ mod tests {
         assert_eq!(page_peel(&[(start, 1)], 128, WIDE), 2);
     }
 
-    /// The kernels of eight lanes (the closed polygons' family, Floater–Hormann–Kós) give
-    /// every point's row bit for bit as one point at a time, whatever the CPU (`evaluate_rows`
-    /// takes them only where AVX-512 is there): inside, outside, on and next to edges, at and
-    /// next to vertices, far away, with a number of points that leaves a partial block.
+    /// The kernels of eight lanes (the closed polygons' family, both of its kernels, and
+    /// Floater–Hormann–Kós) give every point's row bit for bit as one point at a time,
+    /// whatever the CPU (`evaluate_rows` takes them only where AVX-512 is there): inside,
+    /// outside, on and next to edges, at and next to vertices, far away, with a number of
+    /// points that leaves a partial block; for polygons of 13 vertices (rows written lane by
+    /// lane), 21 (two tiles transposed, five vertices left) and 70 (the long rows' kernel).
     #[test]
     fn eight_lane_kernels_equal_one_point_at_a_time() {
+        for n in [13, 21, 70] {
+            eight_lane_kernels_at(n);
+        }
+    }
+
+    fn eight_lane_kernels_at(n: usize) {
         use super::{run_blocks, WIDE};
         use crate::coordinates::Workspace;
+        use crate::family::planar::LongRing;
         use crate::family::FastPath;
         use crate::BarycentricCoordinates;
-        // 205 + 13 * 4 + 1 = 258 points: 32 blocks of eight and two points left.
+        // 205 + 4 n + 1 points: a partial block of eight left for odd n.
         let mut points: Vec<Point<f64, 2>> = shapes::SplitMix64(7).points(205, -1.3, 1.3);
-        let polygon = shapes::regular_polygon::<f64>(13, 1.0);
-        for k in 0..13 {
-            let (p, q) = (polygon[k], polygon[(k + 1) % 13]);
+        let polygon = shapes::regular_polygon::<f64>(n, 1.0);
+        for k in 0..n {
+            let (p, q) = (polygon[k], polygon[(k + 1) % n]);
             points.push(p);
             points.push(p * (1.0 + 1e-12));
             points.push((p + q) * 0.5);
@@ -758,14 +898,14 @@ mod tests {
         points.push(Point::from([1e200, -3e199]));
         let check = |coords: &dyn BarycentricCoordinates<f64, 2>, rows: &[f64]| {
             let mut ws = Workspace::new();
-            let mut row = vec![0.0; 13];
-            for (p, got) in points.iter().zip(rows.chunks_exact(13)) {
+            let mut row = vec![0.0; n];
+            for (p, got) in points.iter().zip(rows.chunks_exact(n)) {
                 coords.evaluate(p, &mut ws, &mut row).unwrap();
                 let same = row.iter().zip(got).all(|(a, b)| a.to_bits() == b.to_bits());
-                assert!(same, "at {p:?}: {row:?} against {got:?}");
+                assert!(same, "n = {n}, at {p:?}: {row:?} against {got:?}");
             }
         };
-        let mut rows = vec![f64::NAN; points.len() * 13];
+        let mut rows = vec![f64::NAN; points.len() * n];
         let ring = YanSchaefer::standard(ControlShape::polygon(polygon.clone()).unwrap()).unwrap();
         let FastPath::Ring(kernel) = ring.fast_path() else {
             panic!("a regular polygon takes the ring path");
@@ -773,15 +913,20 @@ mod tests {
         // Ordinary points inside are taken (or the kernels would silently do nothing).
         let inside: [Point<f64, 2>; WIDE] =
             std::array::from_fn(|i| Point::from([0.1 * i as f64 - 0.3, 0.2 - 0.05 * i as f64]));
-        assert_eq!(handed_back(kernel, 13, inside), 0);
+        let long = LongRing(kernel);
+        assert_eq!(handed_back(kernel, n, inside), 0);
+        assert_eq!(handed_back(&long, n, inside), 0);
         let mut ws = Workspace::new();
         run_blocks::<f64, 2, _, _, WIDE>(&ring, kernel, &points, &mut ws, &mut rows).unwrap();
+        check(&ring, &rows);
+        rows.fill(f64::NAN);
+        run_blocks::<f64, 2, _, _, WIDE>(&ring, &long, &points, &mut ws, &mut rows).unwrap();
         check(&ring, &rows);
         // Wachspress, mean value, discrete harmonic and another alpha: each sweep of
         // Floater–Hormann–Kós coordinates.
         for alpha in [0.0, 1.0, 2.0, 0.5] {
             let fhk = crate::FloaterHormannKos::new(polygon.clone(), alpha).unwrap();
-            assert_eq!(handed_back(&fhk, 13, inside), 0, "alpha {alpha}");
+            assert_eq!(handed_back(&fhk, n, inside), 0, "alpha {alpha}");
             rows.fill(f64::NAN);
             run_blocks::<f64, 2, _, _, WIDE>(&fhk, &fhk, &points, &mut ws, &mut rows).unwrap();
             check(&fhk, &rows);

@@ -187,6 +187,13 @@ pub(crate) const RING_BLOCK_F32_VERTICES: usize = 96;
 /// between, not measured.
 pub(crate) const PREFETCH_FROM: usize = 64;
 
+/// `16` vertices: the shortest rows that [`crate::kernel::scale_rows`] writes from tiles
+/// transposed in registers (eight lanes of `f64`, the closed polygons' kernels). Measured in
+/// interleaved runs: at 8 vertices (one tile) the transposition was 2% slower, at 16 even, at
+/// 32 and 48 it saved 4 to 8%, and from 128 more (with the prefetches, see
+/// [`PREFETCH_FROM`]).
+pub(crate) const TRANSPOSE_FROM: usize = 16;
+
 /// `16` points: [`crate::batch::for_each_row`] evaluates its stream in blocks of this many, so
 /// the block kernels apply while the sink still sees rows one by one.
 pub(crate) const STREAM_BLOCK: usize = 16;

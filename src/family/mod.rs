@@ -51,7 +51,7 @@ mod weighting;
 pub use weighting::Weighting;
 
 use self::build::{Geometry, Pair};
-use self::planar::{CornerInput, CornerWeight, Planar, PlanarParams, Ring};
+use self::planar::{CornerInput, CornerWeight, LongRing, Planar, PlanarParams, Ring};
 use self::weighting::PairC;
 use crate::coordinates::{
     check_gradient_query, check_query, evaluate_each, BarycentricCoordinates, Workspace,
@@ -314,7 +314,12 @@ impl<T: Real, const N: usize> BarycentricCoordinates<T, N> for YanSchaefer<T, N>
             // (Eight points at a time where the CPU has AVX-512: up to 12% faster, see the
             // README.)
             FastPath::Ring(ring) if ring.block_pays() && kernel::wide_lanes_pay::<T>() => {
-                run_blocks::<T, N, Self, Ring<T>, WIDE>(self, ring, points, workspace, out)
+                if ring.long_rows() {
+                    let long = LongRing(ring);
+                    run_blocks::<T, N, Self, _, WIDE>(self, &long, points, workspace, out)
+                } else {
+                    run_blocks::<T, N, Self, Ring<T>, WIDE>(self, ring, points, workspace, out)
+                }
             }
             FastPath::Ring(ring) if ring.block_pays() => {
                 run_blocks::<T, N, Self, Ring<T>, LANES>(self, ring, points, workspace, out)

@@ -16,7 +16,7 @@ mod gradient;
 mod ring;
 
 pub(crate) use formulas::CornerWeight;
-pub(crate) use ring::Ring;
+pub(crate) use ring::{LongRing, Ring};
 
 use self::formulas::{
     corner, offset, segment, CornerData, Offset, SegmentForm, Values, WithCornerWeight,

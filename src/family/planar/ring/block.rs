@@ -14,7 +14,7 @@ use super::{sum_in_fours, Ring, View};
 use crate::kernel::{self, BlockKernel};
 use crate::lanes::{all_lanes, LaneMask, Lanes, WIDE};
 use crate::num::{Mask, Num};
-use crate::{Point, Real};
+use crate::{tolerance, Point, Real};
 
 /// The closed-polygon kernel for `L` points at once; lanes on a segment, whose weights
 /// leave the safe range, or not finite, are handed back.
@@ -33,21 +33,67 @@ impl<T: Real, const N: usize, const L: usize> BlockKernel<T, N, L> for Ring<T> {
         rows: [&mut [T]; L],
         scratch: &mut [Lanes<T, L>],
     ) -> u32 {
-        if N != 2 {
-            return all_lanes::<L>();
-        }
-        self.params.weight.dispatch(Block {
-            ring: self,
-            x: std::array::from_fn(|i| p[i][0]),
-            y: std::array::from_fn(|i| p[i][1]),
-            rows,
-            scratch,
-        })
+        block::<T, N, L, false>(self, p, rows, scratch)
     }
 }
 
+/// The closed-polygon kernel for long rows (from [`tolerance::PREFETCH_FROM`] vertices, eight
+/// lanes): its sweep asks for the rows' cache lines ([`kernel::prefetch_rows`]). A kernel of
+/// its own, compiled apart from [`Ring`]'s: with the prefetches behind a run-time test in one
+/// kernel, the short rows ran 1.2x to 1.35x slower (n = 8, 32). With them and the rows
+/// written from transposed tiles ([`kernel::scale_rows`]), best of four interleaved rounds at
+/// 100 000 points on the README's AMD machine: 206-213 -> 155 ns per point on the 128-gons,
+/// 920-1020 -> 670 on the 512-gons.
+pub(crate) struct LongRing<'a, T>(pub &'a Ring<T>);
+
+impl<T: Real, const N: usize, const L: usize> BlockKernel<T, N, L> for LongRing<'_, T> {
+    /// (As [`Ring`]'s.)
+    const AVX512: bool = L == WIDE;
+
+    fn block_scratch_len(&self) -> usize {
+        2 * self.0.n
+    }
+
+    #[inline(always)]
+    fn evaluate_block(
+        &self,
+        p: &[Point<T, N>; L],
+        rows: [&mut [T]; L],
+        scratch: &mut [Lanes<T, L>],
+    ) -> u32 {
+        block::<T, N, L, true>(self.0, p, rows, scratch)
+    }
+}
+
+impl<T: Real> Ring<T> {
+    /// Whether batches take [`LongRing`]'s kernel (eight lanes).
+    pub(crate) fn long_rows(&self) -> bool {
+        self.n >= tolerance::PREFETCH_FROM
+    }
+}
+
+/// Both kernels: with `LONG`, [`LongRing`]'s.
+#[inline(always)]
+fn block<T: Real, const N: usize, const L: usize, const LONG: bool>(
+    ring: &Ring<T>,
+    p: &[Point<T, N>; L],
+    rows: [&mut [T]; L],
+    scratch: &mut [Lanes<T, L>],
+) -> u32 {
+    if N != 2 {
+        return all_lanes::<L>();
+    }
+    ring.params.weight.dispatch(Block::<T, L, LONG> {
+        ring,
+        x: std::array::from_fn(|i| p[i][0]),
+        y: std::array::from_fn(|i| p[i][1]),
+        rows,
+        scratch,
+    })
+}
+
 /// The block kernel with its corner weight known at compile time.
-struct Block<'a, T, const L: usize> {
+struct Block<'a, T, const L: usize, const LONG: bool> {
     ring: &'a Ring<T>,
     x: [T; L],
     y: [T; L],
@@ -104,7 +150,12 @@ impl<T: Real, const L: usize> Pass<'_, T, L> {
     /// The fused pass over every corner: the unnormalized coordinate of every vertex into
     /// `acc` and every corner's term of `W` into `to_w`.
     #[inline(always)]
-    fn sweep(&mut self, acc: &mut [Lanes<T, L>], to_w: &mut [Lanes<T, L>]) {
+    fn sweep<const R: usize>(
+        &mut self,
+        acc: &mut [Lanes<T, L>],
+        to_w: &mut [Lanes<T, L>],
+        rows: &[&mut [T]; R],
+    ) {
         let n = self.v.len();
         // Corner 0 (segments n - 1 and 0) and corner 1.
         let first = self.offset(0);
@@ -131,6 +182,7 @@ impl<T: Real, const L: usize> Pass<'_, T, L> {
         };
         // (The last two corners reuse vertex n - 1 and segment n - 1 from above.)
         for k in 2..n.saturating_sub(2) {
+            kernel::prefetch_rows(rows, k, 1);
             let ahead = self.offset(k + 1);
             let seg = self.segment(k, carry.here, ahead);
             carry = self.step(carry, k, ahead, seg, acc, to_w);
@@ -188,7 +240,7 @@ struct Carry<T, const L: usize> {
     to_self_1back: Lanes<T, L>,
 }
 
-impl<T: Real, const L: usize> WithCornerWeight<T> for Block<'_, T, L> {
+impl<T: Real, const L: usize, const LONG: bool> WithCornerWeight<T> for Block<'_, T, L, LONG> {
     type Output = u32;
 
     #[inline(always)]
@@ -222,7 +274,15 @@ impl<T: Real, const L: usize> WithCornerWeight<T> for Block<'_, T, L> {
             on: LaneMask::splat(false),
         };
 
-        pass.sweep(acc, to_w);
+        // (`n >= PREFETCH_FROM` always holds in `LongRing`'s kernel, whose sweep without
+        // prefetches is never run. Without that test, so with one copy of the sweep, the
+        // compiler's code for it ran 1.2x to 1.26x slower: 149 -> 187 ns per point on the
+        // 128-gons, 635 -> 776 on the 512-gons, four interleaved rounds, same results.)
+        if LONG && n >= tolerance::PREFETCH_FROM {
+            pass.sweep(acc, to_w, &rows);
+        } else {
+            pass.sweep(acc, to_w, &[]);
+        }
         let on = pass.on;
 
         let total = sum_in_fours(to_w);
@@ -236,6 +296,6 @@ impl<T: Real, const L: usize> WithCornerWeight<T> for Block<'_, T, L> {
                 inv.0[i] = T::one() / total;
             }
         }
-        redo | kernel::scale_rows(&mut rows, acc, inv, redo)
+        redo | kernel::scale_rows::<T, L, true>(&mut rows, acc, inv, redo)
     }
 }

@@ -5,6 +5,7 @@
 //! [`formulas`](super::formulas) and add `W` with [`sum_in_fours`], so they agree bit for bit.
 
 mod block;
+pub(crate) use block::LongRing;
 mod gradient;
 
 use super::formulas::{
