@@ -531,7 +531,7 @@ pub(crate) fn short_gradient_rows<T>(grads: &[&mut [T]; LANES], len: usize) -> u
 /// of the other lanes and of those where a coordinate is not finite. `scale` must be
 /// `value * (1 / W_i)` wherever `1 / W_i` is finite (those rows are written by [`scale_rows`]).
 #[inline(always)]
-pub(crate) fn write_rows<T: Real, const L: usize>(
+pub(crate) fn write_rows<T: Real, const L: usize, const TRANSPOSE: u8>(
     mut rows: [&mut [T]; L],
     acc: &[Lanes<T, L>],
     total: Lanes<T, L>,
@@ -541,7 +541,7 @@ pub(crate) fn write_rows<T: Real, const L: usize>(
     let inv = Lanes(std::array::from_fn(|i| T::one() / total.0[i]));
     let fast = usable & inv.is_finite();
     let mut redo =
-        (!usable).bits() | scale_rows::<T, L, false>(&mut rows, acc, inv, (!fast).bits());
+        (!usable).bits() | scale_rows::<T, L, TRANSPOSE>(&mut rows, acc, inv, (!fast).bits());
     for (i, row) in rows.into_iter().enumerate() {
         if !usable.lane(i) || fast.lane(i) {
             continue;
@@ -559,19 +559,26 @@ pub(crate) fn write_rows<T: Real, const L: usize>(
     redo
 }
 
+/// How [`scale_rows`] writes the rows: lane by lane (the loop below), from transposed tiles
+/// inlined into the kernel, or from transposed tiles out of line.
+pub(crate) const LANE_BY_LANE: u8 = 0;
+/// (See [`LANE_BY_LANE`].)
+pub(crate) const TRANSPOSED: u8 = 1;
+/// (See [`LANE_BY_LANE`].)
+pub(crate) const OUT_OF_LINE: u8 = 2;
+
 /// Row `i` = lane `i` of `acc` times `inv[i]`, for every lane not in `skip`; the lanes where a
 /// coordinate is not finite. The rows are written one after the other (a single stream of
 /// stores: interleaving the rows' stores stalls on some sizes), `L` vertices at a time;
 /// `finite` sums zero exactly when every coordinate is finite. From
-/// [`tolerance::TRANSPOSE_FROM`] vertices, with `TRANSPOSE`, eight lanes of `f64` with AVX-512
-/// are written from tiles transposed in registers instead ([`transposed`]): the closed
-/// polygons' kernels. The Floater–Hormann–Kós kernel writes its rows as before: with the same
-/// code inlined the compiler vectorized its sweep worse (in 128- and 256-bit pieces, with
-/// spills: 1.3x to 1.6x slower), and out of line, in a dispatch of its own, it was 14 to 24%
-/// faster at n = 128 and 512 but 12 to 47% slower at 8 and 32 (not kept: a kernel of its own
-/// for long rows, as the closed polygons', is left to try).
+/// [`tolerance::TRANSPOSE_FROM`] vertices, with `TRANSPOSE` other than [`LANE_BY_LANE`],
+/// eight lanes of `f64` with AVX-512 are written from tiles transposed in registers instead
+/// ([`transposed`]): inlined ([`TRANSPOSED`]) in the closed polygons' kernels, out of line
+/// ([`OUT_OF_LINE`]) in the Floater–Hormann–Kós kernel for long rows, whose sweep the compiler
+/// vectorized worse with the same code inlined (in 128- and 256-bit pieces, with spills: 1.3x
+/// to 1.6x slower). Each kernel keeps the form that measured fastest.
 #[inline(always)]
-pub(crate) fn scale_rows<T: Real, const L: usize, const TRANSPOSE: bool>(
+pub(crate) fn scale_rows<T: Real, const L: usize, const TRANSPOSE: u8>(
     rows: &mut [&mut [T]; L],
     acc: &[Lanes<T, L>],
     inv: Lanes<T, L>,
@@ -579,12 +586,12 @@ pub(crate) fn scale_rows<T: Real, const L: usize, const TRANSPOSE: bool>(
 ) -> u32 {
     let n = acc.len();
     #[cfg(target_arch = "x86_64")]
-    if TRANSPOSE
+    if TRANSPOSE != LANE_BY_LANE
         && n >= tolerance::TRANSPOSE_FROM
         && skip == 0
         && rows.iter().all(|row| row.len() == n)
     {
-        if let Some((done, mut bad)) = transposed::scale_tiles(rows, acc, inv) {
+        if let Some((done, mut bad)) = transposed::scale_tiles::<T, L, TRANSPOSE>(rows, acc, inv) {
             for (i, row) in rows.iter_mut().enumerate() {
                 let mut finite = true;
                 for (out, from) in row[done..].iter_mut().zip(&acc[done..]) {
@@ -643,7 +650,7 @@ mod transposed {
     /// where this form does not apply (`T` is not `f64`, `L` not eight, or the CPU lacks
     /// AVX-512), before anything is written.
     #[inline(always)]
-    pub(super) fn scale_tiles<T: Real, const L: usize>(
+    pub(super) fn scale_tiles<T: Real, const L: usize, const MODE: u8>(
         rows: &mut [&mut [T]; L],
         acc: &[Lanes<T, L>],
         inv: Lanes<T, L>,
@@ -651,7 +658,37 @@ mod transposed {
         if TypeId::of::<T>() != TypeId::of::<f64>() || L != 8 {
             return None;
         }
-        tiles(rows, acc, inv)
+        if MODE == super::OUT_OF_LINE {
+            out_of_line(rows, acc, inv)
+        } else {
+            tiles(rows, acc, inv)
+        }
+    }
+
+    /// [`tiles`] out of line, in `pulp`'s AVX-512 dispatch of its own (a call per block).
+    #[inline(never)]
+    fn out_of_line<T: Real, const L: usize>(
+        rows: &mut [&mut [T]; L],
+        acc: &[Lanes<T, L>],
+        inv: Lanes<T, L>,
+    ) -> Option<(usize, u32)> {
+        pulp::Simd::vectorize(pulp::x86::V4::try_new()?, Tiles { rows, acc, inv })
+    }
+
+    /// [`tiles`] as an operation for `pulp`'s dispatch.
+    struct Tiles<'a, 'r, T, const L: usize> {
+        rows: &'a mut [&'r mut [T]; L],
+        acc: &'a [Lanes<T, L>],
+        inv: Lanes<T, L>,
+    }
+
+    impl<T: Real, const L: usize> pulp::WithSimd for Tiles<'_, '_, T, L> {
+        type Output = Option<(usize, u32)>;
+
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+            tiles(self.rows, self.acc, self.inv)
+        }
     }
 
     /// The tiles' loop of [`scale_tiles`].
@@ -929,6 +966,11 @@ mod tests {
             assert_eq!(handed_back(&fhk, n, inside), 0, "alpha {alpha}");
             rows.fill(f64::NAN);
             run_blocks::<f64, 2, _, _, WIDE>(&fhk, &fhk, &points, &mut ws, &mut rows).unwrap();
+            check(&fhk, &rows);
+            let long = crate::classic::LongRows(&fhk);
+            assert_eq!(handed_back(&long, n, inside), 0, "alpha {alpha}");
+            rows.fill(f64::NAN);
+            run_blocks::<f64, 2, _, _, WIDE>(&fhk, &long, &points, &mut ws, &mut rows).unwrap();
             check(&fhk, &rows);
         }
     }

@@ -194,6 +194,12 @@ pub(crate) const PREFETCH_FROM: usize = 64;
 /// [`PREFETCH_FROM`]).
 pub(crate) const TRANSPOSE_FROM: usize = 16;
 
+/// `64` vertices: from here the Floater–Hormann–Kós kernel of eight lanes writes its rows
+/// from transposed tiles, in a kernel of its own (`LongRows`, see
+/// [`crate::kernel::scale_rows`]): 8 to 20% faster at 128 and 512 vertices; at 8 and 32 the
+/// same code (in one kernel) was slower; 64 itself lies between, not measured.
+pub(crate) const TRANSPOSE_LONG: usize = 64;
+
 /// `16` points: [`crate::batch::for_each_row`] evaluates its stream in blocks of this many, so
 /// the block kernels apply while the sink still sees rows one by one.
 pub(crate) const STREAM_BLOCK: usize = 16;

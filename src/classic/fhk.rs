@@ -870,7 +870,10 @@ impl<T: Real> BarycentricCoordinates<T, 2> for FloaterHormannKos<T> {
         workspace: &mut Workspace<T, 2>,
         out: &mut [T],
     ) -> Result<(), EvalError> {
-        if kernel::wide_lanes_pay::<T>() {
+        if kernel::wide_lanes_pay::<T>() && self.vertices.len() >= tolerance::TRANSPOSE_LONG {
+            let long = LongRows(self);
+            run_blocks::<T, 2, Self, _, WIDE>(self, &long, points, workspace, out)
+        } else if kernel::wide_lanes_pay::<T>() {
             run_blocks::<T, 2, Self, Self, WIDE>(self, self, points, workspace, out)
         } else {
             run_blocks::<T, 2, Self, Self, LANES>(self, self, points, workspace, out)
@@ -944,6 +947,47 @@ impl<T: Real, const L: usize> BlockKernel<T, 2, L> for FloaterHormannKos<T> {
         rows: [&mut [T]; L],
         scratch: &mut [Lanes<T, L>],
     ) -> u32 {
+        self.block::<L, false>(x, rows, scratch)
+    }
+}
+
+/// The kernel of [`FloaterHormannKos`] for long rows (from [`tolerance::TRANSPOSE_LONG`]
+/// vertices, eight lanes), compiled apart from the other: its rows are written from tiles
+/// transposed in registers, out of line ([`kernel::scale_rows`], [`kernel::OUT_OF_LINE`]).
+/// Best of four interleaved rounds, 100 000 points (the points inside), on the README's AMD
+/// machine: Wachspress 67.2 -> 61.7 and 301 -> 242 ns per point at n = 128 and 512, discrete
+/// harmonic 80.6 -> 71.8 and 324 -> 264. In one kernel with the short rows (a run-time test)
+/// the short ones were 12 to 47% slower; inlined, in a kernel of its own, it gained nothing.
+pub(crate) struct LongRows<'a, T: Real>(pub &'a FloaterHormannKos<T>);
+
+impl<T: Real, const L: usize> BlockKernel<T, 2, L> for LongRows<'_, T> {
+    /// (As [`FloaterHormannKos`]'s.)
+    const AVX512: bool = L == WIDE;
+
+    fn block_scratch_len(&self) -> usize {
+        5 * self.0.vertices.len()
+    }
+
+    #[inline(always)]
+    fn evaluate_block(
+        &self,
+        x: &[Point<T, 2>; L],
+        rows: [&mut [T]; L],
+        scratch: &mut [Lanes<T, L>],
+    ) -> u32 {
+        self.0.block::<L, true>(x, rows, scratch)
+    }
+}
+
+impl<T: Real> FloaterHormannKos<T> {
+    /// Both block kernels: with `LONG`, [`LongRows`]'.
+    #[inline(always)]
+    fn block<const L: usize, const LONG: bool>(
+        &self,
+        x: &[Point<T, 2>; L],
+        rows: [&mut [T]; L],
+        scratch: &mut [Lanes<T, L>],
+    ) -> u32 {
         let n = self.vertices.len();
         let redo = kernel::unusable_lanes(x, &rows, n);
         if redo != 0 || scratch.len() != 5 * n {
@@ -963,6 +1007,10 @@ impl<T: Real, const L: usize> BlockKernel<T, 2, L> for FloaterHormannKos<T> {
         let redo = unusual.bits();
         // Normalize, as `normalize` does.
         let usable = !LaneMask::from_bits(redo) & !total.eq(Lanes::zero()) & total.is_finite();
-        kernel::write_rows(rows, w, total, usable, normalized)
+        if LONG {
+            kernel::write_rows::<T, L, { kernel::OUT_OF_LINE }>(rows, w, total, usable, normalized)
+        } else {
+            kernel::write_rows::<T, L, { kernel::LANE_BY_LANE }>(rows, w, total, usable, normalized)
+        }
     }
 }

@@ -12,6 +12,8 @@ mod mvc2d;
 mod mvc3d;
 
 pub use fhk::FloaterHormannKos;
+#[cfg(test)]
+pub(crate) use fhk::LongRows;
 pub use mvc2d::MeanValue2d;
 pub use mvc3d::MeanValue3d;
 

@@ -460,7 +460,9 @@ impl<T: Real> BlockKernel<T, 2> for MeanValue2d<T> {
             & total.is_finite()
             & rmin.le(Lanes::splat(cast::<T>(FAR)))
             & rmin.ge(Lanes::splat(near));
-        redo | kernel::write_rows(rows, weights, total, usable, normalized)
+        redo | kernel::write_rows::<T, LANES, { kernel::LANE_BY_LANE }>(
+            rows, weights, total, usable, normalized,
+        )
     }
 }
 

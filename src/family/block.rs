@@ -78,7 +78,13 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for YanSchaefer<T, N> {
         let redo = redo | failed;
         // Normalize, as the one-point path does.
         let usable = !LaneMask::from_bits(redo) & total.gt(Lanes::zero()) & total.is_finite();
-        redo | kernel::write_rows(rows, acc, total, usable, |a, inv, _| a * inv)
+        redo | kernel::write_rows::<T, LANES, { kernel::LANE_BY_LANE }>(
+            rows,
+            acc,
+            total,
+            usable,
+            |a, inv, _| a * inv,
+        )
     }
 }
 

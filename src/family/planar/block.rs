@@ -53,6 +53,12 @@ impl<T: Real, const N: usize> BlockKernel<T, N> for Planar<T> {
         // Normalize, as Planar::evaluate does.
         let tiny = Lanes::splat(self.params.tiny);
         let usable = !(on | LaneMask::from_bits(redo)) & total.is_finite() & total.gt(tiny);
-        redo | kernel::write_rows(rows, acc, total, usable, |a, inv, _| a * inv)
+        redo | kernel::write_rows::<T, LANES, { kernel::LANE_BY_LANE }>(
+            rows,
+            acc,
+            total,
+            usable,
+            |a, inv, _| a * inv,
+        )
     }
 }

@@ -296,6 +296,6 @@ impl<T: Real, const L: usize, const LONG: bool> WithCornerWeight<T> for Block<'_
                 inv.0[i] = T::one() / total;
             }
         }
-        redo | kernel::scale_rows::<T, L, true>(&mut rows, acc, inv, redo)
+        redo | kernel::scale_rows::<T, L, { kernel::TRANSPOSED }>(&mut rows, acc, inv, redo)
     }
 }
