@@ -15,7 +15,7 @@ use crate::dual::Dual;
 use crate::error::EvalError;
 use crate::lanes::{all_lanes, LaneMask, Lanes, ALL_LANES, LANES, WIDE};
 use crate::num::{Mask, Num};
-use crate::{tolerance, Point, Real};
+use crate::{Point, Real};
 
 /// Whether four `f64` lanes fit one SIMD register here (AVX2 on x86-64, detected at run time).
 pub(crate) fn wide_simd() -> bool {
@@ -81,9 +81,9 @@ impl<T: Real, const N: usize> LaneScratch<T, WIDE> for Workspace<T, N> {
 /// (the README's), the generic value kernel of the family (3D and up) runs 12 to 16% faster
 /// with it (four lanes), the closed polygons' gradient kernel 8 to 13% and `MeanValue2d`'s 4 to
 /// 12%, and the value kernels of closed polygons and of Floater–Hormann–Kós coordinates take
-/// eight lanes with it ([`wide_lanes_pay`]); the other 2D value kernels ran 3 to 30% slower, the generic
-/// gradient kernel 20 to 30% slower (the compiler merged its duals' four-lane arrays into
-/// 512-bit vectors, with permutations between them), and the gradient kernels of
+/// eight lanes with it ([`wide_lanes_pay`]); the other 2D value kernels ran 3 to 30% slower,
+/// the generic gradient kernel 20 to 30% slower (the compiler merged its duals' four-lane
+/// arrays into 512-bit vectors, with permutations between them), and the gradient kernels of
 /// Floater–Hormann–Kós and of open 2D shapes 5 to 25% slower, so they stay with AVX2. The
 /// results are the same bit for bit: every operation is an IEEE operation, rounded the same at
 /// any width.
@@ -587,7 +587,7 @@ pub(crate) fn scale_rows<T: Real, const L: usize, const TRANSPOSE: u8>(
     let n = acc.len();
     #[cfg(target_arch = "x86_64")]
     if TRANSPOSE != LANE_BY_LANE
-        && n >= tolerance::TRANSPOSE_FROM
+        && n >= crate::tolerance::TRANSPOSE_FROM
         && skip == 0
         && rows.iter().all(|row| row.len() == n)
     {
@@ -634,9 +634,9 @@ pub(crate) fn scale_rows<T: Real, const L: usize, const TRANSPOSE: u8>(
 /// AVX-512 registers. The generic loop takes a row's lane of eight vertices with eight scalar
 /// loads and writes it with eight scalar stores (the compiler does not turn the strided loads
 /// into shuffles): a quarter of the closed polygons' kernel on a 128-gon in a profile. Here a
-/// tile is eight vector loads, 24 shuffles, and one vector multiplication and store per row. The same products, so the same
-/// rows bit for bit; the type is found with `Any` (no `unsafe`), the instructions are
-/// `pulp`'s safe wrappers.
+/// tile is eight vector loads, 24 shuffles, and one vector multiplication and store per row.
+/// The same products, so the same rows bit for bit; the type is found with `Any` (no
+/// `unsafe`), the instructions are `pulp`'s safe wrappers.
 #[cfg(target_arch = "x86_64")]
 mod transposed {
     use super::{Lanes, Real};
@@ -727,7 +727,7 @@ mod transposed {
     /// The 8 x 8 transposition: lane `i` of `r[j]` becomes lane `j` of the `i`-th result (in
     /// three rounds: pairs, with `unpack`; fours, with two-source permutations; halves).
     #[inline(always)]
-    fn transpose8(avx: Avx512f, r: [__m512d; 8]) -> [__m512d; 8] {
+    pub(super) fn transpose8(avx: Avx512f, r: [__m512d; 8]) -> [__m512d; 8] {
         let t = [
             avx._mm512_unpacklo_pd(r[0], r[1]),
             avx._mm512_unpackhi_pd(r[0], r[1]),
@@ -903,16 +903,39 @@ mod tests {
         assert_eq!(page_peel(&[(start, 1)], 128, WIDE), 2);
     }
 
-    /// The kernels of eight lanes (the closed polygons' family, both of its kernels, and
+    /// The kernels of eight lanes (both kernels of the closed polygons' family and both of
     /// Floater–Hormann–Kós) give every point's row bit for bit as one point at a time,
     /// whatever the CPU (`evaluate_rows` takes them only where AVX-512 is there): inside,
-    /// outside, on and next to edges, at and next to vertices, far away, with a number of
-    /// points that leaves a partial block; for polygons of 13 vertices (rows written lane by
-    /// lane), 21 (two tiles transposed, five vertices left) and 70 (the long rows' kernel).
+    /// outside, on and next to edges, at and next to vertices, far away, with a partial block
+    /// left; for polygons of 13 vertices (rows written lane by lane), 21 (two tiles transposed
+    /// in the closed polygons' kernels, five vertices left) and 70 (where the long rows'
+    /// kernels prefetch and Floater–Hormann–Kós transposes). The first block is all inside,
+    /// so that no lane is handed back and the rows of Floater–Hormann–Kós are transposed.
     #[test]
     fn eight_lane_kernels_equal_one_point_at_a_time() {
         for n in [13, 21, 70] {
             eight_lane_kernels_at(n);
+        }
+    }
+
+    /// The 8 x 8 transposition of `scale_rows`' tiles (where the CPU has AVX-512): lane `i`
+    /// of vector `j` becomes lane `j` of vector `i`.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn tiles_are_transposed() {
+        use core::arch::x86_64::__m512d;
+        let Some(avx) = pulp::core_arch::x86::Avx512f::try_new() else {
+            return;
+        };
+        let r: [__m512d; 8] = std::array::from_fn(|j| {
+            pulp::cast(std::array::from_fn::<f64, 8, _>(|i| (8 * j + i) as f64))
+        });
+        let t = super::transposed::transpose8(avx, r);
+        for (i, v) in t.iter().enumerate() {
+            let v: [f64; 8] = pulp::cast(*v);
+            for (j, x) in v.iter().enumerate() {
+                assert_eq!(*x, (8 * j + i) as f64, "lane {j} of vector {i}");
+            }
         }
     }
 
@@ -922,8 +945,12 @@ mod tests {
         use crate::family::planar::LongRing;
         use crate::family::FastPath;
         use crate::BarycentricCoordinates;
-        // 205 + 4 n + 1 points: a partial block of eight left for odd n.
-        let mut points: Vec<Point<f64, 2>> = shapes::SplitMix64(7).points(205, -1.3, 1.3);
+        // Eight points inside, 205 random, 4 n on the boundary and 1 far: 214 + 4 n points, a
+        // partial block left.
+        let inside: [Point<f64, 2>; WIDE] =
+            std::array::from_fn(|i| Point::from([0.1 * i as f64 - 0.3, 0.2 - 0.05 * i as f64]));
+        let mut points = inside.to_vec();
+        points.extend(shapes::SplitMix64(7).points::<2>(205, -1.3, 1.3));
         let polygon = shapes::regular_polygon::<f64>(n, 1.0);
         for k in 0..n {
             let (p, q) = (polygon[k], polygon[(k + 1) % n]);
@@ -948,8 +975,6 @@ mod tests {
             panic!("a regular polygon takes the ring path");
         };
         // Ordinary points inside are taken (or the kernels would silently do nothing).
-        let inside: [Point<f64, 2>; WIDE] =
-            std::array::from_fn(|i| Point::from([0.1 * i as f64 - 0.3, 0.2 - 0.05 * i as f64]));
         let long = LongRing(kernel);
         assert_eq!(handed_back(kernel, n, inside), 0);
         assert_eq!(handed_back(&long, n, inside), 0);

@@ -188,7 +188,8 @@ pub(crate) const RING_BLOCK_F32_VERTICES: usize = 96;
 pub(crate) const PREFETCH_FROM: usize = 64;
 
 /// `16` vertices: the shortest rows that [`crate::kernel::scale_rows`] writes from tiles
-/// transposed in registers (eight lanes of `f64`, the closed polygons' kernels). Measured in
+/// transposed in registers (eight lanes of `f64`; the closed polygons' kernels; the
+/// Floater–Hormann–Kós kernel from [`TRANSPOSE_LONG`]). Measured in
 /// interleaved runs: at 8 vertices (one tile) the transposition was 2% slower, at 16 even, at
 /// 32 and 48 it saved 4 to 8%, and from 128 more (with the prefetches, see
 /// [`PREFETCH_FROM`]).
